@@ -45,6 +45,9 @@ class BroydenResult:
     wanted : numpy.ndarray
         Where the last full (unbounded) Newton step pointed: beyond a bound,
         it says which limit keeps the solver from a root and by how much.
+    jacobian : numpy.ndarray or None
+        The last Jacobian of the scaled residual (d r_i / d x_j, r scaled by
+        the tolerance), when the solver stalled; None otherwise.
     """
 
     x: np.ndarray
@@ -54,6 +57,7 @@ class BroydenResult:
     reason: str
     at_bound: np.ndarray
     wanted: np.ndarray
+    jacobian: np.ndarray | None = None
 
 
 def _newton_step(jac: np.ndarray, r: np.ndarray) -> np.ndarray:
@@ -128,10 +132,10 @@ def broyden_solve(fun: Callable[[np.ndarray], np.ndarray], x0, *, tolerance, ste
         count += 1
         return np.asarray(fun(point), float) / tol
 
-    def done(xk, rk, ok, why, wanted=None):
+    def done(xk, rk, ok, why, wanted=None, jac=None):
         bound = (xk <= lower) | (xk >= upper)
         wanted = xk if wanted is None else wanted
-        return BroydenResult(xk, rk, ok, count, why, bound, wanted)
+        return BroydenResult(xk, rk, ok, count, why, bound, wanted, jac)
 
     r = scaled(x)
     if not np.all(np.isfinite(r)):
@@ -175,7 +179,8 @@ def broyden_solve(fun: Callable[[np.ndarray], np.ndarray], x0, *, tolerance, ste
                 break
         if not accepted:
             if refreshed or count + x.size > max_evaluations:
-                return done(x, r, False, "stalled: no step reduces the residual", wanted)
+                return done(x, r, False, "stalled: no step reduces the residual", wanted,
+                            jac)
             jac, refreshed = jacobian(x, r), True
             continue
         dr = r_new - r

@@ -53,6 +53,8 @@ __all__ = ["EnginePerformance", "ForceSettings", "VehicleForces", "vehicle_force
 
 #: Engine modes with a steady flow from inlet to nozzle (others: "unstart", "none").
 RUNNING_MODES = ("scram", "ram")
+#: Values of ForceSettings.engine_mode.
+ENGINE_MODES = ("auto", "scram")
 #: Number of inlet and engine solutions kept per vehicle.
 CACHE_SIZE = 64
 
@@ -75,12 +77,23 @@ class ForceSettings:
         MAX-1A inlet's p2 by 0.2 %, its lift by 0.3 % and its pitching moment by
         0.5 % at Mach 8 and 13, alpha 1 deg, and makes it 7x (Mach 8) to 17x
         (Mach 13) faster (0.22 s and 1.8 s here).
+    engine_mode : {"auto", "scram"}
+        ``"auto"`` (default): scram if a supersonic solution exists, else ram or
+        unstart. ``"scram"``: supersonic combustion only, as in the paper's
+        Mach 7-13 map ("only scram-mode solutions are considered", §IV.B); a
+        thermally choked combustor is then mode ``"none"`` (no engine force),
+        which also skips the ram-mode shooting (20-80 s per solve).
     """
 
     fan_waves: int = 8
     wall_temperature: float | None = None
     viscous: bool = True
     min_strength: float = 1e-3
+    engine_mode: str = "auto"
+
+    def __post_init__(self):
+        if self.engine_mode not in ENGINE_MODES:
+            raise InputError("engine_mode", self.engine_mode, f"one of {ENGINE_MODES}")
 
 
 @dataclass(frozen=True)
@@ -216,7 +229,7 @@ def _engine(vehicle, condition: FlightCondition, equivalence_ratio: float,
         combustor = solve_engine(
             vehicle.flowpath, inlet.station_2, inlet.mass_flow, equivalence_ratio,
             reference_pressure=condition.pressure, wall_temperature=settings.wall_temperature,
-            friction=settings.viscous)
+            friction=settings.viscous, mode=settings.engine_mode)
         nozzle = None
         if combustor.mode in RUNNING_MODES:
             nozzle = solve_nozzle(

@@ -177,6 +177,27 @@ def _controls(v: np.ndarray) -> Controls:
                     aileron=float(v[4]), rudder=float(v[5]))
 
 
+def _thrust_limit(solved, v, upper, tolerance) -> str:
+    """Say "thrust-limited" when a stalled trim is short of its acceleration and ER cannot help.
+
+    The trim is thrust-limited when the acceleration falls short of its target
+    by Δa > 0 and even the linear extrapolation of the last Jacobian to the
+    ER limit, (∂V̇/∂ER)(ER_max − ER), does not make up Δa: the engine is near
+    the top of its thrust curve (mixing- or choking-limited) or past it.
+    Returns an empty string otherwise.
+    """
+    if solved.jacobian is None:
+        return ""
+    shortfall = -float(solved.residual[0]) * tolerance[0]
+    slope = float(solved.jacobian[0, 2]) * tolerance[0]
+    er, er_max = float(v[2]), float(upper[2])
+    if shortfall <= tolerance[0] or slope * (er_max - er) >= shortfall:
+        return ""
+    return (f"thrust-limited: dV/dt is {shortfall:.3g} m/s^2 short of the target, and at "
+            f"ER {er:.3g} it changes by {slope:.3g} m/s^2 per unit ER (the ER limit "
+            f"{er_max:g} cannot make up the difference) ({solved.reason})")
+
+
 def trim(vehicle, mach: float, dynamic_pressure: float, acceleration: float = 0.0,
          fuel_fraction: float = 1.0, *, flight_path_angle: float | None = None,
          flight_path_rate: float | None = None, heading_rate: float = 0.0,
@@ -277,6 +298,8 @@ def trim(vehicle, mach: float, dynamic_pressure: float, acceleration: float = 0.
                     for n, w, lo, hi, b in zip(UNKNOWNS, solved.wanted, lower, upper, limited,
                                                strict=True) if b)
                 reason = f"at a limit: {names} ({reason})"
+            else:
+                reason = _thrust_limit(solved, v, upper, settings.tolerance) or reason
     residual_units = solved.residual * np.asarray(settings.tolerance)
     engine = forces.engine
     return TrimResult(

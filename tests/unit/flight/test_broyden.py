@@ -81,3 +81,23 @@ def test_projected_step_holds_a_bound_and_solves_the_rest():
     assert out.x[0] == 1.5
     assert out.x[1] == pytest.approx(1.0, abs=1e-6)  # least squares of (1.5 + x1 - 3, 0.5 - x1)
     assert out.wanted[0] == pytest.approx(2.0, abs=1e-6)
+
+
+def test_stall_at_a_maximum_returns_its_jacobian():
+    """r = -(1 + (x - 1)^2) has no root; the solver stalls near the top, where dr/dx ~ 0.
+
+    This is the shape of an acceleration shortfall against equivalence ratio when
+    the engine's thrust curve tops out: the Jacobian it returns says so.
+    """
+    out = broyden_solve(lambda x: -(1.0 + (x - 1.0) ** 2), [0.0], tolerance=[1e-6],
+                        step=[1e-6], lower=[-5.0], upper=[5.0], max_evaluations=80)
+    assert not out.converged
+    assert out.reason.startswith("stalled")
+    assert out.jacobian is not None
+    slope = out.jacobian[0, 0] * 1e-6  # back to d r / d x
+    assert abs(slope) < 2.0 * abs(out.x[0] - 1.0) + 1e-3  # dr/dx = -2 (x - 1)
+
+
+def test_converged_solve_carries_no_jacobian():
+    out = _solve(lambda x: x - 3.0, [0.0], 1)
+    assert out.converged and out.jacobian is None

@@ -109,3 +109,33 @@ def test_bad_trim_input_names_the_field():
         trim(VEHICLE, mach=0.5, dynamic_pressure=100e3)
     with pytest.raises(InputError, match="initial"):
         trim(VEHICLE, mach=8.0, dynamic_pressure=100e3, initial=[0.0, 1.0])
+
+
+def _stalled(shortfall, slope, er, tolerance):
+    from hyperascent.flight._broyden import BroydenResult
+
+    residual = np.zeros(6)
+    residual[0] = -shortfall / tolerance[0]
+    jac = np.eye(6)
+    jac[0, 2] = slope / tolerance[0]
+    x = np.array([0.03, 0.0, er, -0.3, 0.0, 0.0])
+    return BroydenResult(x, residual, False, 40, "stalled: no step reduces the residual",
+                         np.zeros(6, bool), x, jac), x
+
+
+@pytest.mark.parametrize(("shortfall", "slope", "er", "limited"), [
+    (0.5, 0.05, 1.3, True),    # 1.7 ER of headroom x 0.05 = 0.085 < 0.5: thrust-limited
+    (0.5, -0.2, 1.3, True),    # past the top of the thrust curve
+    (0.5, 1.0, 1.3, False),    # ER could still make it up: a plain stall
+    (-0.5, 0.05, 1.3, False),  # too much acceleration is not a thrust limit
+])
+def test_stalled_trim_short_of_thrust_says_thrust_limited(shortfall, slope, er, limited):
+    from hyperascent.flight.trim import _thrust_limit
+
+    tolerance = TrimSettings().tolerance
+    solved, x = _stalled(shortfall, slope, er, tolerance)
+    upper = np.array([0.2, 0.5, 3.0, 0.5, 0.03, 0.3])
+    reason = _thrust_limit(solved, x, upper, tolerance)
+    assert reason.startswith("thrust-limited") == limited
+    if limited:
+        assert f"{shortfall:.3g} m/s^2 short" in reason
