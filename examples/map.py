@@ -7,9 +7,7 @@ store recomputes nothing. Real studies use grids like Mach 7:13:13 x
 acceleration 0:6:7 x fuel 0:1:11 and a process pool or a Dask cluster
 (``hyperascent map``); this example trims two points in this process.
 
-As in examples/trim.py, the vehicle is MAX-1A with its cg moved aft to
-x = -19 m: the preset with the published cg (x = -12.88 m) does not trim in
-pitch yet (docs/status.md), so its map points would all be infeasible.
+As in examples/trim.py: MAX-1A with the Table 1 cg and half-full tanks.
 
 Run: python examples/map.py
 """
@@ -18,22 +16,16 @@ from __future__ import annotations
 
 import math
 import tempfile
-from importlib.resources import files
 from pathlib import Path
 
 import hyperascent as ha
 from hyperascent.maps import format_summary, summarize
 
-PRESET_CG = "center_of_mass_b = [-12.88, 0.0, 0.17]"
-text = (files("hyperascent.vehicle") / "presets" / "max1a.toml").read_text()
-if PRESET_CG not in text:
-    raise SystemExit(f"the MAX-1A preset no longer has {PRESET_CG!r}: update this example")
-vehicle = ha.Vehicle.from_toml(text.replace(PRESET_CG, "center_of_mass_b = [-19.0, 0.0, 0.17]"),
-                               source="MAX-1A with its cg at x = -19 m (example)")
+vehicle = ha.Vehicle.from_preset("max1a")
 
-# Two points: Mach 8, q = 100 kPa, full tanks, accelerating at 0 and 1 m/s^2. The two
+# Two points: Mach 8, q = 100 kPa, half-full tanks, accelerating at 0 and 1 m/s^2. The two
 # accelerations form one warm-started line: the second trim starts from the first.
-grid = {"mach": 8.0, "dynamic_pressure": 100e3, "fuel_fraction": 1.0,
+grid = {"mach": 8.0, "dynamic_pressure": 100e3, "fuel_fraction": 0.5,
         "acceleration": [0.0, 1.0]}
 with tempfile.TemporaryDirectory() as folder:
     store = Path(folder) / "study.sqlite"

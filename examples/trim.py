@@ -6,12 +6,10 @@ elevon and the lateral unknowns at a Mach number, dynamic pressure,
 acceleration and fuel load, along the constant-q path (flight-path angle from
 Eq. (11) of the paper).
 
-NOTE: the MAX-1A preset with its published centre of mass (paper Table 1,
-x = -12.88 m) does not trim in pitch yet with our reconstructed geometry: the
-nozzle and afterbody lift aft of the cg give a nose-down moment the elevons
-cannot cancel (docs/status.md). This example therefore trims the same vehicle
-with its cg moved aft to x = -19 m, exactly as tests/unit/flight/test_trim.py
-does. When the preset trims, use ha.Vehicle.from_preset("max1a") directly.
+The MAX-1A preset has the centre of mass of the paper's Table 1
+(x = -12.88 m). With its tanks full it holds Mach 8 at q = 100 kPa but cannot
+accelerate (thrust-limited; docs/vehicle-design.md), so this trim is with
+the tanks half full.
 
 Run: python examples/trim.py
 """
@@ -19,20 +17,14 @@ Run: python examples/trim.py
 from __future__ import annotations
 
 import math
-from importlib.resources import files
 
 import hyperascent as ha
 
-# The preset's vehicle file, with one line changed: the centre of mass.
-PRESET_CG = "center_of_mass_b = [-12.88, 0.0, 0.17]"
-text = (files("hyperascent.vehicle") / "presets" / "max1a.toml").read_text()
-if PRESET_CG not in text:
-    raise SystemExit(f"the MAX-1A preset no longer has {PRESET_CG!r}: update this example")
-vehicle = ha.Vehicle.from_toml(text.replace(PRESET_CG, "center_of_mass_b = [-19.0, 0.0, 0.17]"),
-                               source="MAX-1A with its cg at x = -19 m (example)")
+vehicle = ha.Vehicle.from_preset("max1a")
+FUEL = 0.5  # fuel on board over the tank capacity
 
-# One trim: Mach 8, q = 100 kPa, accelerating at 1 m/s^2 with full tanks.
-t = ha.trim(vehicle, mach=8.0, dynamic_pressure=100e3, acceleration=1.0, fuel_fraction=1.0)
+# One trim: Mach 8, q = 100 kPa, accelerating at 1 m/s^2 with half-full tanks.
+t = ha.trim(vehicle, mach=8.0, dynamic_pressure=100e3, acceleration=1.0, fuel_fraction=FUEL)
 print(f"converged: {t.converged} ({t.reason}) after {t.evaluations} force evaluations")
 print(f"alpha {math.degrees(t.alpha):.3f} deg, ER {t.equivalence_ratio:.4f}, "
       f"elevon {math.degrees(t.elevon):.3f} deg")
@@ -45,6 +37,6 @@ print("residuals:", ", ".join(f"{name} {value:.2e}" for name, value in t.residua
 
 # The trimmed condition and controls are ordinary inputs: re-evaluating the
 # equations of motion there gives back the requested acceleration.
-rates = ha.state_derivatives(vehicle, t.condition, t.controls, fuel_fraction=1.0)
+rates = ha.state_derivatives(vehicle, t.condition, t.controls, fuel_fraction=FUEL)
 print(f"re-evaluated: dV/dt {rates.speed_rate:.4f} m/s^2, "
       f"pitch acceleration {rates.pitch_acceleration:.2e} rad/s^2")

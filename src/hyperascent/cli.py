@@ -108,31 +108,6 @@ def _command_atmosphere(args: argparse.Namespace) -> None:
         )
 
 
-def _command_demo(args: argparse.Namespace) -> None:
-    from hyperascent.demo import format_study_demo, study_demo
-    from hyperascent.errors import InputError
-
-    _load_vehicle(args.vehicle)  # a bad --vehicle is named as such
-    try:
-        result = study_demo(
-            mach=args.mach,
-            dynamic_pressure=args.q_kpa * 1e3,
-            alpha=np.radians(args.alpha_deg),
-            vehicle=args.vehicle,
-            equivalence_ratio=args.er,
-        )
-    except InputError as error:
-        if not error.name.startswith("deflection"):
-            raise
-        # the first ramp turns the flow by its angle plus alpha: out of range, alpha is to blame
-        raise _CommandError(f"--alpha-deg {args.alpha_deg:g}: the flow turn at the first ramp "
-                            f"is out of range: {error}") from None
-    if args.json:
-        _print_json(result)
-    else:
-        print(format_study_demo(result))
-
-
 def _command_bench(args: argparse.Namespace) -> None:
     from hyperascent.bench.run import format_table, run_benchmarks
 
@@ -463,23 +438,9 @@ def build_parser() -> argparse.ArgumentParser:
     atm.add_argument("--json", action="store_true", help="print JSON")
     atm.set_defaults(handler=_command_atmosphere)
 
-    demo = sub.add_parser(
-        "demo",
-        help="the main job: today, MAX-1A's shocks, external forces, engine and rates at a point",
-    )
-    demo.add_argument("--mach", type=float, default=8.0, help="flight Mach number [-] (default 8)")
-    demo.add_argument(
-        "--q-kpa", type=float, default=100.0, help="dynamic pressure [kPa] (default 100)"
-    )
-    demo.add_argument("--alpha-deg", type=float, default=0.0,
-                      help="angle of attack [deg] (default 0)")
-    demo.add_argument("--er", type=float, default=0.5,
-                      help="equivalence ratio of the engine solve [-] (default 0.5)")
-    demo.add_argument(
-        "--vehicle", default="max1a", help="preset name or vehicle file (default max1a)"
-    )
-    demo.add_argument("--json", action="store_true", help="print JSON")
-    demo.set_defaults(handler=_command_demo)
+    from hyperascent.cli_demo import add_demo_parser
+
+    add_demo_parser(sub, _Parser)
 
     chemistry = sub.add_parser("chemistry", help="tabulated H2-air chemistry (Cantera)")
     chemistry_sub = chemistry.add_subparsers(dest="action", required=True, parser_class=_Parser)

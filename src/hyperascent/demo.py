@@ -354,6 +354,7 @@ def format_study_demo(result: dict) -> str:
         f"{math.degrees(rates['flight_path_rate']):+.4f} deg/s, dQ/dt "
         f"{rates['pitch_acceleration']:+.4f} rad/s^2 (trim: `hyperascent trim`)",
         "",
-        "Not yet in the demo: trimmed operating maps, surrogates, trajectories, the report.",
+        "The whole study (maps, surrogate, trajectories, time-domain check, report): "
+        "hyperascent demo without --point.",
     ]
     return "\n".join(lines)

@@ -45,8 +45,10 @@ def test_atmosphere_json_is_machine_readable(capsys):
     [
         (["atmosphere", "--altitude-km", "200"], ["altitude", "200000"]),
         (["atmosphere", "--altitude-km", "nan"], ["altitude", "nan"]),
-        (["demo", "--mach", "0.5"], ["mach", "0.5", "> 1"]),
-        (["demo", "--q-kpa", "-3"], ["dynamic_pressure", "-3000"]),
+        (["demo", "--point", "--mach", "0.5"], ["mach", "0.5", "> 1"]),
+        (["demo", "--point", "--q-kpa", "-3"], ["dynamic_pressure", "-3000"]),
+        (["demo", "--q-kpa", "-3"], ["--q-kpa -3", "> 0 kPa"]),
+        (["demo", "--mach", "9"], ["--mach", "--point"]),
         (["atmosphere", "--altitude-km", "ten"], ["invalid float value", "ten"]),
         (["bench", "--size", "0"], ["--size", "positive"]),
         (["no-such-command"], ["invalid choice"]),
@@ -66,7 +68,7 @@ def test_bad_input_gives_one_line_and_a_nonzero_exit(args, words):
 
 
 def test_demo_prints_freestream_and_both_ramps(capsys):
-    assert main(["demo"]) == 0
+    assert main(["demo", "--point"]) == 0
     out = capsys.readouterr().out
     assert "Freestream at Mach 8" in out
     assert "Calorically perfect" in out
@@ -76,7 +78,7 @@ def test_demo_prints_freestream_and_both_ramps(capsys):
 
 
 def test_demo_json_round_trips(capsys):
-    assert main(["demo", "--json", "--mach", "10", "--q-kpa", "50"]) == 0
+    assert main(["demo", "--point", "--json", "--mach", "10", "--q-kpa", "50"]) == 0
     payload = json.loads(capsys.readouterr().out)
     assert payload["forebody"]["freestream"]["mach"] == 10.0
     assert len(payload["forebody"]["thermally_perfect"]) == 2

@@ -25,7 +25,7 @@ from pathlib import Path
 
 import pytest
 
-from hyperascent import cli
+from hyperascent import cli, cli_demo
 from hyperascent.errors import InputError
 
 DOCS = Path(__file__).resolve().parents[2] / "docs" / "cli.md"
@@ -96,7 +96,7 @@ FAST_JSON = {
 }
 #: Slow subcommands: their --json output is checked by the test named here.
 SLOW = {
-    ("demo",): "tests/unit/test_cli.py::test_demo_json_round_trips",
+    ("demo",): "tests/unit/maps/test_study_pipeline.py::test_demo_json_from_the_command_line",
     ("trim",): "tests/unit/test_cli.py::test_trim_json_on_a_vehicle_file",
     ("map",): "tests/unit/maps/test_map_cli.py::test_map_writes_the_netcdf_and_resumes",
     ("bench",): "tests/unit/test_cli.py::test_bench_runs_small_and_reports_json",
@@ -128,7 +128,7 @@ REVERSED_AXES = {"--mach": "13:7:7", "--accel": "6:0:7", "--fuel": "1:0:3", "--q
 #: Options that take something other than a number (files, names, choices) or nothing.
 NOT_NUMERIC = {"--vehicle", "--stl", "--figures", "--format", "--output", "--store", "--out",
                "--scheduler", "--line", "--json", "--no-warm-start", "--version",
-               "--map", "--surrogate", "--method", "--scram-only"}
+               "--map", "--surrogate", "--method", "--scram-only", "--point"}
 
 
 def run(*args: str, cwd=None) -> subprocess.CompletedProcess:
@@ -285,7 +285,7 @@ def test_the_option_is_named_only_when_the_value_is_the_users(monkeypatch, capsy
     def fail(args):
         raise raised[-1]
 
-    monkeypatch.setattr(cli, "_command_demo", fail)
+    monkeypatch.setattr(cli_demo, "_command_demo", fail)
     raised.append(InputError("dynamic_pressure", -3000.0, "> 0 Pa"))
     _, _, err = run_in_process(["demo", "--q-kpa", "-3"], capsys)
     assert err.startswith("hyperascent demo: error: --q-kpa -3: dynamic_pressure = -3000 ")

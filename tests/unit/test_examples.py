@@ -50,8 +50,8 @@ KEY_OUTPUT = {
         (r"vehicle.forces\(...\).engine: mode scram, thrust {n} kN", [(0.0, 1e3)]),
     ],
     "trim": [
-        (r"converged: True \(converged\) after {n} force evaluations", [(1, 30)]),
-        (r"alpha {n} deg, ER {n}, elevon {n} deg", [(0.0, 5.0), (0.0, 2.0), (-18.0, 18.0)]),
+        (r"converged: True \(converged\) after {n} force evaluations", [(1, 40)]),
+        (r"alpha {n} deg, ER {n}, elevon {n} deg", [(0.0, 5.0), (0.0, 2.0), (-30.0, 30.0)]),
         (r"re-evaluated: dV/dt {n} m/s\^2", [(0.99, 1.01)]),
     ],
     "map": [

@@ -198,6 +198,22 @@ def _thrust_limit(solved, v, upper, tolerance) -> str:
             f"{er_max:g} cannot make up the difference) ({solved.reason})")
 
 
+def _engine_limit(failures, v, reason: str) -> str:
+    """Say where the engine stops a stalled trim: steps to a higher ER found no engine solution.
+
+    In scram-only operation (``ForceSettings.engine_mode="scram"``) this is
+    the thermal-choking limit of the paper's scram map (the maximum
+    acceleration at low Mach, §IV.B). Returns an empty string when no step
+    above the final ER failed.
+    """
+    above = [(er, why) for er, why in failures if er > float(v[2])]
+    if not above:
+        return ""
+    er, why = min(above)
+    return (f"engine limit: no engine solution at ER {er:.3g} just above the last trimmed "
+            f"{float(v[2]):.3g}: {why} ({reason})")
+
+
 def trim(vehicle, mach: float, dynamic_pressure: float, acceleration: float = 0.0,
          fuel_fraction: float = 1.0, *, flight_path_angle: float | None = None,
          flight_path_rate: float | None = None, heading_rate: float = 0.0,
@@ -267,12 +283,14 @@ def trim(vehicle, mach: float, dynamic_pressure: float, acceleration: float = 0.
             raise InputError("initial", initial, f"a TrimResult or 6 finite values {UNKNOWNS}")
 
     evaluated: dict = {}  # v -> (condition, forces): the solver ends on an evaluated point
+    engine_failures: list = []  # (ER, reason) of the evaluations without an engine solution
 
     def residual(v):
         cond = _condition(base, v, gamma_rate, heading_rate)
         forces = vehicle_forces(vehicle, cond, _controls(v), fuel_fraction, force_settings)
         evaluated[tuple(v)] = (cond, forces)
         if not np.all(np.isfinite(forces.force_b)):  # unstart, or no engine solution
+            engine_failures.append((float(v[2]), forces.engine.reason))
             return np.full(6, np.nan)
         rates = derivatives(cond, forces.force_b, forces.moment_b, mass)
         values = np.array([getattr(rates, name) for name in EQUATIONS])
@@ -299,7 +317,8 @@ def trim(vehicle, mach: float, dynamic_pressure: float, acceleration: float = 0.
                                                strict=True) if b)
                 reason = f"at a limit: {names} ({reason})"
             else:
-                reason = _thrust_limit(solved, v, upper, settings.tolerance) or reason
+                reason = (_thrust_limit(solved, v, upper, settings.tolerance)
+                          or _engine_limit(engine_failures, v, reason) or reason)
     residual_units = solved.residual * np.asarray(settings.tolerance)
     engine = forces.engine
     return TrimResult(

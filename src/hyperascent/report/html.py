@@ -26,6 +26,7 @@ from hyperascent.report._html_sections import (
     validation_section,
     vehicle_section,
 )
+from hyperascent.report._html_simulation import simulation_section
 from hyperascent.report._html_study import MethodRun, as_runs, run_study
 
 __all__ = ["REPORT_FILE", "MethodRun", "cached_chemistry_provenance", "run_study",
@@ -85,7 +86,8 @@ def _settings(runs, settings) -> dict:
 
 
 def write_report(out_dir, vehicle=None, map_dataset=None, trajectories=None, provenance=None,
-                 *, settings=None, chemistry="cache", title=None, dpi: int = 90) -> Path:
+                 *, settings=None, chemistry="cache", title=None, dpi: int = 90,
+                 simulation=None, simulation_message: str = "") -> Path:
     """Write the study report, one self-contained HTML page.
 
     Parameters
@@ -112,6 +114,11 @@ def write_report(out_dir, vehicle=None, map_dataset=None, trajectories=None, pro
         Page title; default from the vehicle or map name.
     dpi : int
         Resolution of the embedded figures [dots per inch].
+    simulation : Simulation, optional
+        A schedule flown in time (:func:`hyperascent.simulate`): the
+        time-domain check section.
+    simulation_message : str
+        Why there is no simulation, or what stopped it.
 
     Returns
     -------
@@ -129,6 +136,7 @@ def write_report(out_dir, vehicle=None, map_dataset=None, trajectories=None, pro
         ("maps", "The operating map", map_section(map_dataset, dpi)),
         ("trajectories", "Optimised trajectories and baselines", trajectory_section(runs, dpi)),
         ("table2", "Table 2: ours beside the paper's", paper_section(runs, name)),
+        ("simulation", "Time-domain check", simulation_section(simulation, simulation_message)),
         ("provenance", "Model settings and provenance",
          provenance_section(_provenance_rows(vehicle, map_dataset, provenance),
                             _settings(runs, settings), chemistry)),

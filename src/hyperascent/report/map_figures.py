@@ -84,6 +84,15 @@ def _nearest(values, target: float, name: str) -> float:
     return float(values[i])
 
 
+def _tanks(fraction: float) -> str:
+    """Legend words for a fuel fraction: "full tanks", "empty tanks" or "tanks 50 % full"."""
+    if fraction >= 1.0:
+        return "full tanks"
+    if fraction <= 0.0:
+        return "empty tanks"
+    return f"tanks {100.0 * fraction:.3g} % full"
+
+
 def plot_operating_map(ds, dynamic_pressure: float | None = None, fuel_fractions=None,
                        figsize=None) -> Figure:
     """Contour ER, alpha and elevon over Mach number and acceleration (paper Fig. 8).
@@ -127,7 +136,7 @@ def plot_operating_map(ds, dynamic_pressure: float | None = None, fuel_fractions
     mach = at_q["mach"].values
     acceleration = at_q["acceleration"].values
     figure = Figure(figsize=figsize or (15.0, 4.6), layout="constrained")
-    styles = [(full, "solid", "full tanks"), (empty, "dashed", "empty tanks")]
+    styles = [(full, "solid", _tanks(full)), (empty, "dashed", _tanks(empty))]
     if full == empty:
         styles = styles[:1]
     for k, (name, label, factor) in enumerate(FIG8_PANELS):

@@ -96,35 +96,47 @@ class Problem:
                   self.fuel_fraction_start)
         return low, 0.5 * (low + self.fuel_fraction_start), self.fuel_fraction_start
 
+    @property
+    def fraction_bounds(self) -> tuple[float, float]:
+        """Fuel fractions the model covers [-]: ``model.fuel_fraction_range``, else [0, 1]."""
+        covered = getattr(self.model, "fuel_fraction_range", None)
+        if covered is None:
+            return 0.0, 1.0
+        return max(0.0, float(covered[0])), min(1.0, float(covered[1]))
+
+    def _clip(self, fraction) -> np.ndarray:
+        return np.clip(fraction, *self.fraction_bounds)
+
     def fraction(self, burnt) -> np.ndarray:
         """Fuel on board f = f_1 − u / C [-] after burning ``burnt`` [kg]."""
         return self.fuel_fraction_start - np.asarray(burnt, dtype=float) / self.capacity
 
     def flow(self, node, acceleration, fraction) -> np.ndarray:
-        """mdot_f at node(s) ``node`` [kg/s]; the fraction is clipped to [0, 1]."""
+        """mdot_f at node(s) ``node`` [kg/s]; the fraction is clipped to :attr:`fraction_bounds`."""
         p = self.path
         return np.asarray(self.model.fuel_mass_flow(
-            p.mach[node], acceleration, np.clip(fraction, 0.0, 1.0), p.dynamic_pressure[node]),
+            p.mach[node], acceleration, self._clip(fraction), p.dynamic_pressure[node]),
             dtype=float)
 
     def flow_gradient(self, node, acceleration, fraction) -> tuple[np.ndarray, np.ndarray]:
         """(∂mdot/∂a [kg/m], ∂mdot/∂f [kg/s]) at node(s) ``node``."""
         p = self.path
         grad = self.model.fuel_mass_flow_gradient(
-            p.mach[node], acceleration, np.clip(fraction, 0.0, 1.0), p.dynamic_pressure[node])
+            p.mach[node], acceleration, self._clip(fraction), p.dynamic_pressure[node])
         return np.asarray(grad[1], dtype=float), np.asarray(grad[2], dtype=float)
 
     def envelope(self, node, fraction) -> np.ndarray:
         """Largest trimmed acceleration at node(s) ``node`` [m/s^2] (NaN: never trims)."""
         p = self.path
         return np.asarray(self.model.max_acceleration(
-            p.mach[node], np.clip(fraction, 0.0, 1.0), p.dynamic_pressure[node]), dtype=float)
+            p.mach[node], self._clip(fraction), p.dynamic_pressure[node]), dtype=float)
 
     def envelope_slope(self, node, fraction) -> np.ndarray:
-        """∂(max acceleration)/∂f by a central difference within [0, 1] [m/s^2]."""
-        f = np.clip(fraction, 0.0, 1.0)
-        up = np.minimum(f + _ENVELOPE_STEP, 1.0)
-        down = np.maximum(f - _ENVELOPE_STEP, 0.0)
+        """∂(max acceleration)/∂f by a central difference within :attr:`fraction_bounds` [m/s^2]."""
+        low, high = self.fraction_bounds
+        f = np.clip(fraction, low, high)
+        up = np.minimum(f + _ENVELOPE_STEP, high)
+        down = np.maximum(f - _ENVELOPE_STEP, low)
         return (self.envelope(node, up) - self.envelope(node, down)) / (up - down)
 
     def checked_envelope(self, node: int, fraction: float) -> float:
@@ -198,7 +210,8 @@ class Problem:
         a = np.asarray(acceleration, dtype=float)
         n = a.size
         d_a, d_f = self.flow_gradient(np.arange(n), a, profile.fraction)
-        d_f = np.where((profile.fraction > 0.0) & (profile.fraction < 1.0), d_f, 0.0)
+        low, high = self.fraction_bounds
+        d_f = np.where((profile.fraction > low) & (profile.fraction < high), d_f, 0.0)
         alpha = d_a / a - profile.flow / a**2
         gamma = d_f / (a * self.capacity)
         h = self.steps

@@ -51,3 +51,10 @@ def test_save_map_figures(ds, tmp_path):
     assert [p.name for p in paths] == ["dynamic_pressure_corridor.png",
                                        "operating_map_q50kPa.png", "operating_map_q100kPa.png"]
     assert all(p.stat().st_size > 10_000 for p in paths)
+
+
+def test_the_legend_names_the_fuel_fractions_it_draws():
+    from hyperascent.report.map_figures import _tanks
+
+    assert [_tanks(f) for f in (1.0, 0.0, 0.5, 0.7)] == [
+        "full tanks", "empty tanks", "tanks 50 % full", "tanks 70 % full"]

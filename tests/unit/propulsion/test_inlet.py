@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -182,9 +183,15 @@ def test_cowl_outer_pressure_follows_the_two_ramp_shocks_and_a_fan():
     fan = prandtl_meyer_turn_tp(GAS, float(s2.mach2), float(s2.temperature2),
                                 th2 - first.flow_angle)
     assert first.pressure == pytest.approx(p_ramp2 * float(fan.pressure_ratio), rel=1e-6)
-    # the later faces expand further; the spilled flow still lifts the cowl (paper §IV.A)
-    assert all(b.pressure < a.pressure for a, b in zip(res.cowl_outer_states[:-1],
-                                                       res.cowl_outer_states[1:], strict=True))
+    # each later face expands the flow where it turns away from it (the flat bottom, the
+    # boattail) and compresses it where it turns into it (the outer line following the
+    # diverging cowl nozzle); the spilled flow still lifts the cowl (paper §IV.A)
+    states = res.cowl_outer_states
+    turns = [(b.flow_angle - a.flow_angle, b.pressure / a.pressure)
+             for a, b in itertools.pairwise(states)]
+    assert any(turn > 0 for turn, _ in turns) and any(turn < 0 for turn, _ in turns)
+    for turn, ratio in turns:
+        assert (ratio > 1.0) == (turn > 0.0), (turn, ratio)
     assert res.surfaces["cowl outer"].pressure_force_b[2] < 0.0
 
 

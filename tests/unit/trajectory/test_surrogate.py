@@ -472,3 +472,19 @@ def test_transition_mach_is_where_constant_acceleration_flight_turns_scram():
     with pytest.raises(InputError) as error:
         Surrogate.from_map(synthetic_map()).transition_mach(1.0, 0.5, 75e3)
     assert error.value.name == "mode"
+
+
+def test_every_optimiser_runs_on_a_map_that_stops_at_the_starting_fuel():
+    """A map over f in [0, 0.5] and an ascent starting at f = 0.5 (the demo's case): the
+    optimiser's derivatives in f stay inside the covered range, and the methods agree."""
+    from _closed_form_map import closed_form_map
+
+    import hyperascent as ha
+
+    ds = closed_form_map(mach=(7.0, 8.0, 9.0), fuel_fraction=(0.0, 0.25, 0.5))
+    surrogate = ha.Surrogate.from_map(ds)
+    assert surrogate.fuel_fraction_range == (0.0, 0.5)
+    fuel = {method: ha.optimize_ascent(surrogate, 7.0, 9.0, 100e3, 0.5, method=method,
+                                       nodes=15).fuel_used
+            for method in ("direct", "sequential")}
+    assert fuel["direct"] == pytest.approx(fuel["sequential"], rel=1e-6)

@@ -33,7 +33,8 @@ def test_a_comment_does_not_change_the_identity_but_a_value_does():
     assert (
         Vehicle.from_toml(text + "\n# a comment\n").file_hash == Vehicle.from_toml(text).file_hash
     )
-    changed = text.replace("base_height = 0.30", "base_height = 0.31")
+    assert "base_height = 0.7232" in text
+    changed = text.replace("base_height = 0.7232", "base_height = 0.7332")
     assert Vehicle.from_toml(changed).file_hash != Vehicle.from_toml(text).file_hash
 
 

@@ -1,15 +1,16 @@
-"""Elevons of constant chord (an unswept hinge) beside the chord-fraction elevons of the presets.
+"""Elevons of constant chord (an unswept hinge, the MAX-1A preset's) beside chord-fraction ones.
 
 A rotation delta about a hinge swept by Lambda changes the streamwise incidence of the
-surface by about delta cos(Lambda). MAX-1A's elevons are the aft 30 % of a wing of root
-chord 9 m, tip chord 2 m and 78.7 deg leading-edge sweep over its 1.4 m semi-span (a
-trailing edge swept 0.3 deg), so their hinge is swept 56.4 deg; an elevon of constant
-chord has its hinge parallel to the trailing edge.
+surface by about delta cos(Lambda). Elevons that are the aft 30 % of MAX-1A's wing (root
+chord 9 m, tip chord 2 m, 78.7 deg leading-edge sweep over its 1.4 m semi-span, a
+trailing edge swept 0.3 deg) have a hinge swept 56.4 deg; an elevon of constant chord
+(the preset's 1.8 m) has its hinge parallel to the trailing edge.
 """
 
 from __future__ import annotations
 
 import math
+import re
 from importlib.resources import files
 
 import numpy as np
@@ -22,7 +23,7 @@ from hyperascent.atmosphere import altitude_for_dynamic_pressure, us76
 from hyperascent.vehicle import VehicleFileError
 
 PRESET = (files("hyperascent.vehicle") / "presets" / "max1a.toml").read_text()
-LINE = "elevon_chord_fraction = 0.30"
+CHORD_LINE = re.search(r"^elevon_chord = .*$", PRESET, re.MULTILINE).group(0)
 HALF_ANGLE = math.degrees(math.atan(0.04))  # diamond of 4 % thickness, ridge at mid-chord
 
 
@@ -35,8 +36,12 @@ def _sweep(fraction: float) -> float:
 
 
 def _with(extra: str) -> Vehicle:
-    assert LINE in PRESET
-    return Vehicle.from_toml(PRESET.replace(LINE, f"{LINE}\n{extra}"), source="test vehicle")
+    """The preset with its elevon_chord line replaced by ``extra``."""
+    return Vehicle.from_toml(PRESET.replace(CHORD_LINE, extra), source="test vehicle")
+
+
+#: The preset's elevons as the aft 30 % of the local chord (a swept hinge).
+FRACTION = _with("")
 
 
 @pytest.fixture(scope="module")
@@ -60,11 +65,17 @@ def test_the_hinge_is_unswept_and_the_mesh_closed(constant_chord):
     assert deflected.to_trimesh().is_watertight
 
 
-def test_the_preset_hinge_is_swept_56_deg():
-    axis = Vehicle.from_preset("max1a").mesh().control_surfaces["elevon right"].hinge_axis_b
+def test_a_chord_fraction_hinge_is_swept_56_deg():
+    axis = FRACTION.mesh().control_surfaces["elevon right"].hinge_axis_b
     sweep = math.atan2(abs(axis[0]), abs(axis[1]))
     assert sweep == pytest.approx(_sweep(0.7), abs=1e-9)
     assert math.degrees(sweep) == pytest.approx(56.4, abs=0.05)
+
+
+def test_the_preset_hinge_is_unswept():
+    assert Vehicle.from_preset("max1a").config.wing.elevon_chord == 1.8
+    axis = Vehicle.from_preset("max1a").mesh().control_surfaces["elevon right"].hinge_axis_b
+    assert math.degrees(math.atan2(abs(axis[0]), abs(axis[1]))) < 0.5
 
 
 def _elevon_face_deflections(vehicle, elevon_deg):
@@ -85,14 +96,14 @@ def test_incidence_change_is_delta_cos_sweep(constant_chord, delta):
     """Trailing edge up by |delta|: the upper faces turn into the flow by |delta| cos(sweep).
 
     The constant-chord elevon covers the aft diamond face (slope -2.29 deg) at the root
-    and, near the tip, part of the forward face (+2.29 deg); the preset's covers only the
-    aft face.
+    and, near the tip, part of the forward face (+2.29 deg); the 30 % chord-fraction one
+    covers only the aft face.
     """
     unswept, _ = _elevon_face_deflections(constant_chord, delta)
     for face in (-HALF_ANGLE, HALF_ANGLE):
         expected = math.degrees(math.asin(math.sin(math.radians(-delta) + math.radians(face))))
         assert np.min(np.abs(unswept - expected)) < 0.05
-    swept, _ = _elevon_face_deflections(Vehicle.from_preset("max1a"), delta)
+    swept, _ = _elevon_face_deflections(FRACTION, delta)
     # a panel's deflection is that of its normal: rotating about the swept hinge tilts it
     # streamwise by asin(sin(delta) cos(sweep)) (small thickness slope added)
     tilt = math.degrees(math.asin(math.sin(math.radians(-delta)) * math.cos(_sweep(0.7))))
@@ -106,7 +117,7 @@ def test_constant_chord_elevons_have_more_pitch_power():
         _, neutral = _elevon_face_deflections(vehicle, 0.0)
         return up.moment_b[1] - neutral.moment_b[1]
 
-    assert power(_with("elevon_chord = 1.5")) > 2.0 * power(Vehicle.from_preset("max1a")) > 0.0
+    assert power(_with("elevon_chord = 1.5")) > 2.0 * power(FRACTION) > 0.0
 
 
 def test_an_elevon_longer_than_the_tip_chord_is_refused():
@@ -121,9 +132,8 @@ def test_a_lee_side_expanded_to_near_vacuum_has_no_friction():
     vacuum (no shear)."""
     from hyperascent.gas.friction import MACH_EDGE_MAX
 
-    text = PRESET.replace(LINE, f"{LINE}\nelevon_chord = 1.5").replace(
-        "elevon_deflection_limit_deg = 20.0", "elevon_deflection_limit_deg = 25.0")
-    constant_chord = Vehicle.from_toml(text, source="test vehicle")
+    constant_chord = _with("elevon_chord = 1.5")
+    assert constant_chord.config.wing.elevon_deflection_limit_deg >= 24.0
     mesh = constant_chord.mesh()
     altitude = float(altitude_for_dynamic_pressure(100e3, 10.0))
     air = us76(altitude)

@@ -15,7 +15,7 @@ issue (Mach 8 and 12, alpha -1, 0, 2, 4 deg, q = 100 kPa):
 * deflection angles: |d theta| <= 6.4e-15 rad.
 
 The tolerances below keep a margin of 4-30 over those maxima. Where the models
-differ (the 14 forward-facing sidewall leading-edge panels above detachment:
+differ (the 16 forward-facing sidewall leading-edge panels above detachment:
 our modified Newtonian against PySAGAS's static pressure behind a normal
 shock), the difference must be exactly that of the two formulas.
 """
@@ -77,7 +77,7 @@ def test_cells_are_our_panels_with_our_outward_normals(panels, cells):
     normals = np.array([cell.n.vec for cell in cells]) @ rotate.T
     centroids = np.array([cell.c.vec for cell in cells]) @ rotate.T
     areas = np.array([cell.A for cell in cells])
-    assert len(cells) == len(panels) == 4396
+    assert len(cells) == len(panels) == 4400
     # PySAGAS's cell normal is inward for outward-wound triangles.
     np.testing.assert_allclose(normals, -panels.normals_b, atol=1e-14)
     np.testing.assert_allclose(centroids, panels.centroids_b, atol=1e-12)
@@ -114,7 +114,7 @@ def test_every_panel_uses_the_same_model_or_is_detached(solved, panels):
 
 def test_oblique_shock_panels_agree_to_pysagas_tolerance(solved):
     oblique = (solved["ours"].regime == 1) & (solved["theirs"]["method"] == 3)
-    assert oblique.sum() > 1000
+    assert oblique.sum() > 400
     diff = np.abs(solved["cp_theirs"][oblique] - solved["cp_ours"][oblique])
     assert diff.max() < 2e-8  # measured <= 5.4e-9 (PySAGAS secant, xtol 1e-6 rad)
 
@@ -133,12 +133,12 @@ def test_expansion_freestream_and_vacuum_panels_agree(solved):
     ours, method = solved["ours"].regime, solved["theirs"]["method"]
     cp_ours, cp_theirs = solved["cp_ours"], solved["cp_theirs"]
     expansion = (ours == 3) & (method == 1)
-    assert expansion.sum() > 1000
+    assert expansion.sum() > 400
     assert np.abs(cp_theirs[expansion] - cp_ours[expansion]).max() < 1e-13  # measured 2.1e-14
     freestream = (ours == 0) & (method == 0)
     assert np.array_equal(cp_theirs[freestream], cp_ours[freestream])
     vacuum = (ours == 4) & (method == -1)
-    assert vacuum.sum() == 46  # base and sidewall trailing edges, beyond both cut-offs
+    assert vacuum.sum() == 48  # base and sidewall trailing edges, beyond both cut-offs
     np.testing.assert_allclose(cp_theirs[vacuum], cp_ours[vacuum], rtol=1e-15)
 
 
@@ -198,5 +198,5 @@ def test_forces_at_mach_8_alpha_4(vehicle, panels):
     lift, drag = row["difference"]["lift"], row["difference"]["drag"]
     assert lift == pytest.approx(expected * np.sin(alpha), abs=1e-8 * scale)
     assert drag == pytest.approx(-expected * np.cos(alpha), abs=1e-8 * scale)
-    assert row["other_model_panels"] == 14
+    assert row["other_model_panels"] == 16
     assert row["other_model_area_share"] < 2e-4
