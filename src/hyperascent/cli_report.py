@@ -45,7 +45,7 @@ def _mach_range(text: str | None) -> tuple[float, float] | None:
 
 def _checked(args) -> tuple[float, float] | None:
     """Check the numeric options before any file is read; name the option of a bad one."""
-    if not (math.isfinite(args.fuel) and 0.0 < args.fuel <= 1.0):
+    if args.fuel is not None and not (math.isfinite(args.fuel) and 0.0 < args.fuel <= 1.0):
         raise ReportCommandError(f"--fuel {args.fuel:g}: a fuel fraction in (0, 1] "
                                  "(fuel on board at the start)")
     if args.nodes < 2:
@@ -116,12 +116,13 @@ def _command_report(args: argparse.Namespace) -> None:
         raise ReportCommandError(f"--out {out}: cannot write: "
                                  f"{error.strerror or error}") from None
     surrogate = Surrogate.from_map(ds, scram_only=args.scram_only)
+    fuel = float(ds["fuel_fraction"].max()) if args.fuel is None else args.fuel
     runs = run_study(surrogate, mach=mach, dynamic_pressures=ds["dynamic_pressure"].values,
-                     fuel_fraction_start=args.fuel, nodes=args.nodes)
+                     fuel_fraction_start=fuel, nodes=args.nodes)
     settings = {"surrogate": f"polynomial of degree {surrogate.degree} in acceleration, "
                 "cardinal splines in Mach number, fuel fraction and q",
                 "scram only": "yes" if surrogate.scram_only else "no",
-                "fuel at the start": f"{args.fuel:g}",
+                "fuel at the start": f"{fuel:g}",
                 "fuel capacity [kg]": f"{surrogate.fuel_capacity:g}"}
     provenance = {"study folder": str(study.resolve()), "map file": str(study / MAP_FILE)}
     try:
@@ -182,8 +183,9 @@ def add_report_parser(subparsers, parser_class=None) -> argparse.ArgumentParser:
                         "the map's vehicle if it is a preset)")
     parser.add_argument("--mach", metavar="START:END",
                         help="Mach numbers of the ascents (default: the map's range)")
-    parser.add_argument("--fuel", type=float, default=1.0,
-                        help="fuel fraction at the start, in (0, 1] (default 1)")
+    parser.add_argument("--fuel", type=float, default=None,
+                        help="fuel fraction at the start, in (0, 1] (default: the map's "
+                             "largest, 1 for a map up to full tanks)")
     parser.add_argument("--nodes", type=int, default=31,
                         help="nodes of each schedule, >= 2 (default 31)")
     parser.add_argument("--scram-only", action="store_true",

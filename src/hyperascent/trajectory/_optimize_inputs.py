@@ -41,8 +41,11 @@ def _checked_common(model, mach_start, mach_end, fuel_fraction_start, nodes, min
                                  allowed=f"[{low:g}, {high:g}] (model.mach_range)"))
     if end <= start:
         raise InputError("mach_end", end, f"> mach_start = {start:g}")
-    f0 = float(require_in_range("fuel_fraction_start", fuel_fraction_start, 0.0, 1.0,
-                                low_inclusive=False))
+    covered = getattr(model, "fuel_fraction_range", None)
+    f_high = 1.0 if covered is None else min(1.0, float(covered[1]))
+    f0 = float(require_in_range(
+        "fuel_fraction_start", fuel_fraction_start, 0.0, f_high, low_inclusive=False,
+        allowed=None if covered is None else f"(0, {f_high:g}] (model.fuel_fraction_range)"))
     count = checked_count("nodes", nodes, 2)
     if min_acceleration is None:
         covered = getattr(model, "acceleration_range", None)

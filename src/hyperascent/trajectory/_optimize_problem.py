@@ -104,15 +104,18 @@ class Problem:
             return 0.0, 1.0
         return max(0.0, float(covered[0])), min(1.0, float(covered[1]))
 
-    def _clip(self, fraction) -> np.ndarray:
-        return np.clip(fraction, *self.fraction_bounds)
+    @staticmethod
+    def _clip(fraction) -> np.ndarray:
+        # to the physical [0, 1] only: a fraction outside the model's range is the model's
+        # to refuse (loudly), not to be clipped here
+        return np.clip(fraction, 0.0, 1.0)
 
     def fraction(self, burnt) -> np.ndarray:
         """Fuel on board f = f_1 − u / C [-] after burning ``burnt`` [kg]."""
         return self.fuel_fraction_start - np.asarray(burnt, dtype=float) / self.capacity
 
     def flow(self, node, acceleration, fraction) -> np.ndarray:
-        """mdot_f at node(s) ``node`` [kg/s]; the fraction is clipped to :attr:`fraction_bounds`."""
+        """mdot_f at node(s) ``node`` [kg/s]; the fraction is clipped to [0, 1]."""
         p = self.path
         return np.asarray(self.model.fuel_mass_flow(
             p.mach[node], acceleration, self._clip(fraction), p.dynamic_pressure[node]),

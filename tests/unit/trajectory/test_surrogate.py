@@ -488,3 +488,6 @@ def test_every_optimiser_runs_on_a_map_that_stops_at_the_starting_fuel():
                                        nodes=15).fuel_used
             for method in ("direct", "sequential")}
     assert fuel["direct"] == pytest.approx(fuel["sequential"], rel=1e-6)
+    # a start above the fuel the map covers is refused, not clipped to it
+    with pytest.raises(InputError, match="fuel_fraction_range"):
+        ha.optimize_ascent(surrogate, 7.0, 9.0, 100e3, 1.0)
