@@ -379,6 +379,7 @@ def _trim_payload(result) -> dict:
 def _command_trim(args: argparse.Namespace) -> None:
     from hyperascent.errors import require_in_range
     from hyperascent.flight.condition import FlightCondition
+    from hyperascent.flight.forces import ForceSettings
     from hyperascent.flight.trim import trim
 
     vehicle = _load_vehicle(args.vehicle)
@@ -391,7 +392,8 @@ def _command_trim(args: argparse.Namespace) -> None:
         print(f"trimming {vehicle.name} at Mach {args.mach:g}, q = {args.q_kpa:g} kPa, "
               f"a = {args.accel:g} m/s^2, fuel {args.fuel:g} ...", flush=True)
     result = trim(vehicle, mach=args.mach, dynamic_pressure=args.q_kpa * 1e3,
-                  acceleration=args.accel, fuel_fraction=args.fuel)
+                  acceleration=args.accel, fuel_fraction=args.fuel,
+                  force_settings=ForceSettings(engine_mode=args.engine_mode))
     payload = _trim_payload(result)
     if args.json:
         _print_json(payload)
@@ -475,6 +477,9 @@ def build_parser() -> argparse.ArgumentParser:
                              help="acceleration dV/dt [m/s^2] (default 0)")
     trim_parser.add_argument("--fuel", type=float, default=1.0,
                              help="fuel fraction on board, 0 (empty) to 1 (full) (default 1)")
+    trim_parser.add_argument("--engine-mode", choices=("auto", "scram"), default="auto",
+                             help="auto: scram, else ram or unstart; scram: supersonic "
+                                  "combustion only (default auto)")
     trim_parser.add_argument("--json", action="store_true", help="print JSON")
     trim_parser.set_defaults(handler=_command_trim)
 

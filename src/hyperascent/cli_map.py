@@ -94,9 +94,12 @@ def _command_map(args: argparse.Namespace) -> None:
     scheduler = args.scheduler or os.environ.get(SCHEDULER_VARIABLE) or None
     executor = scheduler if scheduler else None
     try:
+        from hyperascent.flight.forces import ForceSettings
+
         ds = build_map(vehicle, **axes, store=store, executor=executor, workers=args.workers,
                        progress=not args.json, line=args.line,
-                       warm_start=not args.no_warm_start)
+                       warm_start=not args.no_warm_start,
+                       trim_options={"force_settings": ForceSettings(engine_mode=args.engine_mode)})
     except KeyboardInterrupt:
         raise MapCommandError(f"interrupted: the finished points are in {store}; "
                               "run the same command again to resume") from None
@@ -184,6 +187,9 @@ def add_map_parser(subparsers, parser_class=None) -> argparse.ArgumentParser:
     parser.add_argument("--line", default="acceleration",
                         choices=("acceleration", "mach", "fuel_fraction", "dynamic_pressure"),
                         help="axis of the warm-started lines, one task each (default acceleration)")
+    parser.add_argument("--engine-mode", choices=("auto", "scram"), default="auto",
+                        help="auto: scram, else ram or unstart; scram: supersonic combustion "
+                             "only, as in the paper's Mach 7-13 map (default auto)")
     parser.add_argument("--no-warm-start", action="store_true",
                         help="start every trim from the default guess")
     parser.add_argument("--json", action="store_true", help="print JSON (no progress bar)")

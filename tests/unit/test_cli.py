@@ -125,3 +125,19 @@ def test_trim_json_on_a_vehicle_file(tmp_path, capsys):
     assert payload["mode"] == "scram"
     assert payload["fuel_mass_flow_kg_s"] > 0.0
     assert abs(payload["residual"]["speed_rate"]) <= 1e-3
+
+
+def test_trim_engine_mode_reaches_the_trim(monkeypatch, capsys):
+    from hyperascent.errors import HyperAscentError
+    from hyperascent.flight import trim as trim_module
+
+    seen = []
+
+    def fake(*args, force_settings=None, **kwargs):
+        seen.append(force_settings.engine_mode)
+        raise HyperAscentError("stop after the call")
+
+    monkeypatch.setattr(trim_module, "trim", fake)
+    assert main(["trim", "--mach", "8", "--engine-mode", "scram", "--json"]) == 2
+    assert seen == ["scram"]
+    assert "stop after the call" in capsys.readouterr().err

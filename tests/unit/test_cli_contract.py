@@ -128,7 +128,8 @@ REVERSED_AXES = {"--mach": "13:7:7", "--accel": "6:0:7", "--fuel": "1:0:3", "--q
 #: Options that take something other than a number (files, names, choices) or nothing.
 NOT_NUMERIC = {"--vehicle", "--stl", "--figures", "--format", "--output", "--store", "--out",
                "--scheduler", "--line", "--json", "--no-warm-start", "--version",
-               "--map", "--surrogate", "--method", "--scram-only", "--point"}
+               "--map", "--surrogate", "--method", "--scram-only", "--point",
+               "--engine-mode"}
 
 
 def run(*args: str, cwd=None) -> subprocess.CompletedProcess:

@@ -129,3 +129,19 @@ def test_foreign_store_is_one_line(tmp_path, capsys):
 def test_help(capsys):
     assert run_map(["--help"]) == 0
     assert "usage: hyperascent map" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("mode", ["auto", "scram"])
+def test_engine_mode_reaches_every_trim(tmp_path, capsys, monkeypatch, mode):
+    """--engine-mode scram: the paper's scram-only map; the setting is in each trim's options."""
+    seen = []
+
+    def recording(*args, force_settings=None, **kwargs):
+        seen.append(force_settings.engine_mode)
+        return toy_trim(*args, force_settings=force_settings, **kwargs)
+
+    monkeypatch.setattr(runner_module, "_default_trim_function", lambda: recording)
+    argv = ["--mach", "8", "--accel", "0,1", "--fuel", "1", "--out", str(tmp_path / "m.nc"),
+            "--workers", "1", "--json", "--engine-mode", mode]
+    assert run_map(argv) == 0
+    assert seen == [mode, mode]
