@@ -128,8 +128,11 @@ def test_trim_json_on_a_vehicle_file(tmp_path, capsys):
 
 
 def test_trim_engine_mode_reaches_the_trim(monkeypatch, capsys):
+    import importlib
+
     from hyperascent.errors import HyperAscentError
-    from hyperascent.flight import trim as trim_module
+
+    trim_module = importlib.import_module("hyperascent.flight.trim")  # the module, not ha.trim
 
     seen = []
 
