@@ -98,7 +98,7 @@ def _command_map(args: argparse.Namespace) -> None:
 
         ds = build_map(vehicle, **axes, store=store, executor=executor, workers=args.workers,
                        progress=not args.json, line=args.line,
-                       warm_start=not args.no_warm_start,
+                       warm_start=not args.no_warm_start, stop_at_limit=args.stop_at_limit,
                        trim_options={"force_settings": ForceSettings(engine_mode=args.engine_mode)})
     except KeyboardInterrupt:
         raise MapCommandError(f"interrupted: the finished points are in {store}; "
@@ -190,6 +190,10 @@ def add_map_parser(subparsers, parser_class=None) -> argparse.ArgumentParser:
     parser.add_argument("--engine-mode", choices=("auto", "scram"), default="auto",
                         help="auto: scram, else ram or unstart; scram: supersonic combustion "
                              "only, as in the paper's Mach 7-13 map (default auto)")
+    parser.add_argument("--stop-at-limit", action="store_true",
+                        help="along each acceleration line, record the accelerations past a "
+                             "physical limit (control, ER, thrust, engine) as infeasible "
+                             "without trimming them")
     parser.add_argument("--no-warm-start", action="store_true",
                         help="start every trim from the default guess")
     parser.add_argument("--json", action="store_true", help="print JSON (no progress bar)")

@@ -26,7 +26,14 @@ import numpy as np
 from hyperascent.flight.trim import UNKNOWNS
 from hyperascent.maps.variables import RESIDUALS, empty_record
 
-__all__ = ["LineTask", "record_from_result", "seed_from_record", "solve_line"]
+__all__ = ["LIMIT_REASONS", "LineTask", "beyond_limit_record", "is_limit", "record_from_result",
+           "seed_from_record", "solve_line"]
+
+#: Starts of the trim reasons that are a physical limit of the vehicle (a control or ER
+#: limit, thrust, the engine's solution), not a solver failure: with the line along
+#: acceleration, every larger acceleration needs more thrust and is beyond it too.
+LIMIT_REASONS = ("at a limit:", "thrust-limited:", "engine limit:", "engine:",
+                 "not trimmed: beyond")
 
 @dataclass(frozen=True)
 class LineTask:
@@ -55,6 +62,10 @@ class LineTask:
         (vehicle name, vehicle file hash, version) the store must have.
     run_id : str
         Identifier of the run, recorded with each point.
+    stop_at_limit : bool
+        The line runs along increasing acceleration: once a point is infeasible
+        for a physical limit (:data:`LIMIT_REASONS`), record the rest of the
+        line as beyond it (:func:`beyond_limit_record`) without trimming.
     """
 
     vehicle: object
@@ -67,6 +78,39 @@ class LineTask:
     store_path: str | None = None
     store_identity: tuple = ()
     run_id: str = ""
+    stop_at_limit: bool = False
+
+
+def is_limit(record: dict) -> bool:
+    """Whether an infeasible record was stopped by a physical limit (:data:`LIMIT_REASONS`)."""
+    return record["status"] == "infeasible" and str(record["reason"]).startswith(LIMIT_REASONS)
+
+
+def beyond_limit_record(limit_point: tuple, limit_record: dict) -> dict:
+    """Return the record of a point past a line's limit: infeasible, not trimmed, saying where.
+
+    Parameters
+    ----------
+    limit_point : tuple
+        (q [Pa], fuel fraction [-], M [-], a [m/s^2]) of the point that hit the limit.
+    limit_record : dict
+        Its record.
+
+    Returns
+    -------
+    dict
+        Status ``"infeasible"``, no evaluations, the reason naming the limit's
+        acceleration and its own reason.
+    """
+    reason = str(limit_record["reason"])
+    if reason.startswith("not trimmed: beyond"):
+        return {**empty_record(), "status": "infeasible", "converged": False,
+                "reason": reason, "evaluations": 0}
+    record = empty_record()
+    record.update(status="infeasible", converged=False, evaluations=0,
+                  reason=f"not trimmed: beyond the limit of this line at a = "
+                         f"{limit_point[3]:g} m/s^2 ({reason})")
+    return record
 
 
 def seed_from_record(record: dict) -> tuple[float, ...]:
@@ -194,7 +238,7 @@ def solve_line(task: LineTask, on_point=None) -> list[tuple[tuple, dict]]:
     """
     store = _open_store(task)
     out = []
-    seed = None
+    seed, limit = None, None
     try:
         for index, point in enumerate(task.points):
             record = task.done.get(index)
@@ -203,8 +247,19 @@ def solve_line(task: LineTask, on_point=None) -> list[tuple[tuple, dict]]:
             if record is not None:
                 if record["converged"]:
                     seed = seed_from_record(record)
+                elif task.stop_at_limit and limit is None and is_limit(record):
+                    limit = (point, record)
                 continue
             q, fuel, mach, acceleration = point  # DIMS order
+            if limit is not None:
+                record = beyond_limit_record(*limit)
+                record["trim_seconds"] = 0.0
+                if store is not None:
+                    store.put(point, record, task.run_id)
+                out.append((point, record))
+                if on_point is not None:
+                    on_point(point, record)
+                continue
             start = time.perf_counter()
             try:
                 result = task.trim_function(
@@ -219,6 +274,8 @@ def solve_line(task: LineTask, on_point=None) -> list[tuple[tuple, dict]]:
                 store.put(point, record, task.run_id)
             if record["converged"]:
                 seed = result
+            elif task.stop_at_limit and is_limit(record):
+                limit = (point, record)
             out.append((point, record))
             if on_point is not None:
                 on_point(point, record)

@@ -190,7 +190,7 @@ class _Progress:
 def build_map(vehicle, *, mach, acceleration, fuel_fraction, dynamic_pressure, store=None,
               executor=None, workers: int | None = None, progress: bool = True,
               trim_function=None, warm_start: bool = True, line: str = "acceleration",
-              trim_options: dict | None = None) -> xr.Dataset:
+              trim_options: dict | None = None, stop_at_limit: bool = False) -> xr.Dataset:
     """Trim the vehicle over a grid and return the operating map.
 
     Parameters
@@ -232,6 +232,13 @@ def build_map(vehicle, *, mach, acceleration, fuel_fraction, dynamic_pressure, s
     trim_options : dict, optional
         Extra keyword arguments of the trim function (``settings=``,
         ``force_settings=``). They are not part of the store's identity.
+    stop_at_limit : bool
+        With ``line="acceleration"``: once a point of a line is infeasible for
+        a physical limit (a control or ER limit, thrust-limited, an engine
+        limit), record the larger accelerations of that line as infeasible
+        ("not trimmed: beyond the limit ...") without trimming them: each
+        needs more thrust than the limit allowed. For maps whose upper
+        accelerations are mostly out of reach (the paper's a = 0-6 m/s^2).
 
     Returns
     -------
@@ -245,7 +252,7 @@ def build_map(vehicle, *, mach, acceleration, fuel_fraction, dynamic_pressure, s
     Raises
     ------
     InputError
-        If an axis, ``line``, ``executor`` or ``workers`` is invalid.
+        If an axis, ``line``, ``executor``, ``workers`` or ``stop_at_limit`` is invalid.
     StoreMismatchError, StoreError
         If the store belongs to another vehicle or version, or is not a map store.
     DependencyError
@@ -254,6 +261,10 @@ def build_map(vehicle, *, mach, acceleration, fuel_fraction, dynamic_pressure, s
     grid = MapGrid.from_axes(mach=mach, acceleration=acceleration, fuel_fraction=fuel_fraction,
                              dynamic_pressure=dynamic_pressure)
     lines = grid.lines(line)
+    if stop_at_limit and line != "acceleration":
+        raise InputError("stop_at_limit", stop_at_limit,
+                         "False unless line='acceleration' (a limit bounds larger accelerations "
+                         f"only, not larger {line} values)")
     _check_executor(executor, workers)
     trim_function = trim_function or _default_trim_function()
     version = package_version()
@@ -273,7 +284,7 @@ def build_map(vehicle, *, mach, acceleration, fuel_fraction, dynamic_pressure, s
                                       trim_options=dict(trim_options or {}),
                                       warm_start=bool(warm_start), reference_area=area,
                                       store_identity=(vehicle.name, vehicle.file_hash, version),
-                                      run_id=run_id))
+                                      run_id=run_id, stop_at_limit=bool(stop_at_limit)))
         computed = _run(tasks, grid, opened, executor, workers, progress, len(stored),
                         vehicle.name)
         records = opened.records(grid) if opened else {}

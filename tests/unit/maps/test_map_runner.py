@@ -404,3 +404,40 @@ def test_dask_local_cluster_gives_the_same_map(vehicle, tmp_path):
         cloudpickle.unregister_pickle_by_value(map_toy_trim)
     assert ds.attrs["points_computed"] == 54
     xr.testing.assert_identical(values(ds), values(build(vehicle)))
+
+
+def test_stop_at_limit_skips_the_rest_of_a_line_past_a_physical_limit(vehicle, calls, tmp_path):
+    """The toy refuses ER > 1.5 ("at a limit: ..."); with stop_at_limit the larger
+    accelerations of that line are recorded beyond the limit, untrimmed, and everything
+    else equals the full map."""
+    grid = {"mach": [7.0, 8.0, 12.5], "acceleration": [0.0, 6.0, 8.0, 9.0, 10.0],
+            "fuel_fraction": [0.5, 1.0], "dynamic_pressure": [100e3]}
+    full = build(vehicle, **grid)
+    all_calls = len(calls())
+    store = tmp_path / "s.sqlite"
+    short = build(vehicle, stop_at_limit=True, store=store, **grid)
+    skipping_calls = len(calls())
+    beyond = short["reason"].str.startswith("not trimmed: beyond").values
+    limited = (full["status"] == "infeasible").values & (
+        full["reason"].str.startswith("at a limit").values
+        | full["reason"].str.startswith("engine:").values)
+    assert beyond.sum() > 0 and skipping_calls == all_calls - beyond.sum()
+    # a point is skipped only if a smaller acceleration on its line hit the limit
+    earlier = np.cumsum(limited, axis=-1) - limited > 0
+    assert np.array_equal(beyond, earlier)
+    assert np.all(short["evaluations"].values[beyond] == 0)
+    assert not short["converged"].values[beyond].any()
+    assert not full["converged"].values[beyond].any()  # they were infeasible anyway
+    kept = ~beyond
+    assert np.array_equal(short["converged"].values[kept], full["converged"].values[kept])
+    np.testing.assert_array_equal(short["fuel_mass_flow"].values[kept],
+                                  full["fuel_mass_flow"].values[kept])
+    # resume: nothing is trimmed again, the skipped points come from the store
+    again = build(vehicle, stop_at_limit=True, store=store, **grid)
+    assert len(calls()) == 0
+    assert np.array_equal(again["reason"].values, short["reason"].values)
+
+
+def test_stop_at_limit_needs_lines_along_acceleration(vehicle):
+    with pytest.raises(InputError, match="stop_at_limit"):
+        build(vehicle, stop_at_limit=True, line="mach")
