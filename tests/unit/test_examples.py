@@ -54,6 +54,12 @@ KEY_OUTPUT = {
         (r"alpha {n} deg, ER {n}, elevon {n} deg", [(0.0, 5.0), (0.0, 2.0), (-30.0, 30.0)]),
         (r"re-evaluated: dV/dt {n} m/s\^2", [(0.99, 1.01)]),
     ],
+    "optimise": [
+        (r"map: 15 of 18 points trimmed, vehicle MAX-1A \(the preset\)", []),
+        (r"direct: {n} kg in {n} s", [(3000.0, 12000.0), (300.0, 3000.0)]),
+        (r"constant a = 1 m/s\^2: {n} kg in {n} s \({n} %", [(3000.0, 20000.0), (300.0, 3000.0),
+                                                             (0.0, 100.0)]),
+    ],
     "map": [
         (r"2 points: 2 trimmed, 0 infeasible, 0 failed", []),
         (r"a = 1 m/s\^2: trimmed, alpha {n} deg", [(0.0, 5.0)]),
@@ -90,10 +96,22 @@ def _elevon_down_pitches_nose_down(out: str) -> None:
     assert len(moments) == 3 and moments == sorted(moments, reverse=True), pairs
 
 
+def _optima_agree(out: str) -> None:
+    """The direct, sequential and dynamic-programming optima agree (issue 9's must-show)."""
+    fuel = {m: _numbers(rf"{m}: {{n}} kg", out)[0]
+            for m in ("direct", "sequential", "dynamic_programming", "max_acceleration")}
+    assert fuel["sequential"] == pytest.approx(fuel["direct"], rel=1e-6)
+    # DP on its grid of 81 acceleration levels (+ the envelope): no better than the optimum
+    assert fuel["dynamic_programming"] >= fuel["direct"] * (1 - 1e-9)
+    assert fuel["dynamic_programming"] == pytest.approx(fuel["direct"], rel=1e-3)
+    assert fuel["max_acceleration"] >= fuel["direct"] * (1 - 1e-9)
+
+
 #: example -> a check of how its numbers relate to each other or to another example.
 CONSISTENCY = {"external_aero": _elevon_down_pitches_nose_down,
                "engine": _engine_agrees_with_the_force_model,
-               "map": _map_agrees_with_the_trim_example}
+               "map": _map_agrees_with_the_trim_example,
+               "optimise": _optima_agree}
 
 
 def _numbers(pattern: str, text: str) -> list[float]:
@@ -123,4 +141,16 @@ def test_example_runs_and_prints_its_key_numbers(script, tmp_path):
 
 
 def test_there_are_examples_of_every_stage():
-    assert {"inlet", "engine", "trim", "map"} <= {path.stem for path in EXAMPLES}
+    assert {"atmosphere_and_shocks", "vehicle", "external_aero", "inlet", "engine", "trim",
+            "map", "optimise"} <= {path.stem for path in EXAMPLES}
+
+
+def test_the_example_map_is_of_the_current_preset():
+    """examples/data/max1a_q100_mach7-10.nc is regenerated on purpose when the preset changes
+    (examples/data/CITATION.md)."""
+    import hyperascent as ha
+    from hyperascent.maps import load_map
+
+    ds = load_map(EXAMPLES_DIR / "data" / "max1a_q100_mach7-10.nc")
+    assert ds.attrs["vehicle_file_hash"] == ha.Vehicle.from_preset("max1a").file_hash
+    assert (EXAMPLES_DIR / "data" / "CITATION.md").is_file()
