@@ -7,7 +7,7 @@ import math
 import cantera
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
 from hyperascent.constants import AIR_MOLE_FRACTIONS, DEFAULT_MECHANISM
@@ -194,6 +194,7 @@ def test_turning_back_returns_the_start_state_and_turns_add(case):
 
 @SETTINGS
 @given(turns())
+@example(("air", 1.000001, 100.0, 0.25, 1e-10))  # found by hypothesis in CI: a sonic start
 def test_turns_are_isentropic_and_keep_total_enthalpy(case):
     name, mach, T1, _, angle = case
     gas = GASES[name]
@@ -212,7 +213,9 @@ def test_turns_are_isentropic_and_keep_total_enthalpy(case):
     if abs(angle) > 1e-9:
         assert (T2 < T1) == (angle > 0.0)
     else:
-        assert T2 == pytest.approx(T1, rel=1e-8)
+        # a tiny turn changes T little, but not in proportion to the angle near M = 1: there
+        # nu ~ (M - 1)^(3/2), so |1 - T2/T1| ~ 0.39 |angle|^(2/3) from a sonic start (gamma 1.4)
+        assert abs(T2 / T1 - 1.0) <= 1e-8 + 0.5 * abs(angle) ** (2.0 / 3.0)
 
 
 @SETTINGS
