@@ -9,8 +9,13 @@ from hypothesis import HealthCheck, settings
 
 REPOSITORY = Path(__file__).resolve().parents[1]
 
+# "ci" (the default) draws the same examples on every run (derandomize), so that a run is
+# reproducible and a pass on a clean clone means the same pass in CI; "thorough"
+# (HYPOTHESIS_PROFILE=thorough) explores new random examples, and what it finds is kept as
+# an @example in the test.
 settings.register_profile(
-    "ci", max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow]
+    "ci", max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow],
+    derandomize=True,
 )
 settings.register_profile("thorough", max_examples=2000, deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
