@@ -219,8 +219,36 @@ def _open_store(task: LineTask):
     return Store(task.store_path, name, file_hash, version=version, create=False)
 
 
+def _is_stall(record: dict) -> bool:
+    """Whether an infeasible record is a solver stall (no limit named): worth a retry."""
+    return record["status"] == "infeasible" and str(record["reason"]).startswith("stalled")
+
+
+def _trim(task: LineTask, point: tuple, initial):
+    """Trim one point; return (result or None, record with its wall time)."""
+    q, fuel, mach, acceleration = point  # DIMS order
+    start = time.perf_counter()
+    try:
+        result = task.trim_function(
+            task.vehicle, mach=mach, dynamic_pressure=q, acceleration=acceleration,
+            fuel_fraction=fuel, initial=initial, **task.trim_options)
+        record = record_from_result(result, q, task.reference_area)
+    except Exception as error:  # one bad point must not stop the map; retried on resume
+        result, record = None, failed_record(error)
+    record["trim_seconds"] = time.perf_counter() - start
+    return result, record
+
+
 def solve_line(task: LineTask, on_point=None) -> list[tuple[tuple, dict]]:
     """Trim the unfinished points of one grid line in order, with warm starts.
+
+    With warm starts, a point whose trim stalls (no limit named, reason
+    "stalled: ...") is held back, not committed, until a later point of the
+    line converges; it is then trimmed again from that point's trim
+    (continuation from a nearby trimmed point, backwards along the line), the
+    nearest held point first, each retry seeding the next. The better of the
+    two trims is kept, with the evaluations of both. Held points still
+    stalled at the end of the line are committed as they are.
 
     Parameters
     ----------
@@ -237,8 +265,28 @@ def solve_line(task: LineTask, on_point=None) -> list[tuple[tuple, dict]]:
         same store) are not recomputed and not returned.
     """
     store = _open_store(task)
-    out = []
+    out = {}
+    held = []  # (index, point, record) of stalled points waiting for a converged neighbour
     seed, limit = None, None
+
+    def commit(index, point, record):
+        if store is not None and record["status"] != "failed":
+            store.put(point, record, task.run_id)
+        out[index] = (point, record)
+        if on_point is not None:
+            on_point(point, record)
+
+    def retry_held(result):
+        start = result
+        for index, point, record in sorted(held, key=lambda h: -h[0]):
+            again, retried = _trim(task, point, start)
+            if retried["converged"]:
+                retried["evaluations"] += record["evaluations"]
+                retried["trim_seconds"] += record["trim_seconds"]
+                record, start = retried, again
+            commit(index, point, record)
+        held.clear()
+
     try:
         for index, point in enumerate(task.points):
             record = task.done.get(index)
@@ -250,36 +298,27 @@ def solve_line(task: LineTask, on_point=None) -> list[tuple[tuple, dict]]:
                 elif task.stop_at_limit and limit is None and is_limit(record):
                     limit = (point, record)
                 continue
-            q, fuel, mach, acceleration = point  # DIMS order
             if limit is not None:
                 record = beyond_limit_record(*limit)
                 record["trim_seconds"] = 0.0
-                if store is not None:
-                    store.put(point, record, task.run_id)
-                out.append((point, record))
-                if on_point is not None:
-                    on_point(point, record)
+                commit(index, point, record)
                 continue
-            start = time.perf_counter()
-            try:
-                result = task.trim_function(
-                    task.vehicle, mach=mach, dynamic_pressure=q, acceleration=acceleration,
-                    fuel_fraction=fuel, initial=seed if task.warm_start else None,
-                    **task.trim_options)
-                record = record_from_result(result, q, task.reference_area)
-            except Exception as error:  # one bad point must not stop the map; retried on resume
-                result, record = None, failed_record(error)
-            record["trim_seconds"] = time.perf_counter() - start
-            if store is not None and record["status"] != "failed":
-                store.put(point, record, task.run_id)
+            result, record = _trim(task, point, seed if task.warm_start else None)
             if record["converged"]:
                 seed = result
-            elif task.stop_at_limit and is_limit(record):
-                limit = (point, record)
-            out.append((point, record))
-            if on_point is not None:
-                on_point(point, record)
+                commit(index, point, record)
+                if held:
+                    retry_held(result)
+            elif task.warm_start and _is_stall(record):
+                held.append((index, point, record))
+            else:
+                if task.stop_at_limit and is_limit(record):
+                    limit = (point, record)
+                commit(index, point, record)
+        for index, point, record in held:  # no converged point after them
+            commit(index, point, record)
+        held.clear()
     finally:
         if store is not None:
             store.close()
-    return out
+    return [out[i] for i in sorted(out)]

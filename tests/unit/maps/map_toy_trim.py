@@ -16,6 +16,8 @@ functions of (q, fuel, M, a) so tests can check the runner's bookkeeping
   ``MAP_TOY_KILL_PARENT=1`` a pool worker kills the run's main process instead,
   only if it is its parent and its pid is ``MAP_TOY_MAIN_PID``);
   with ``MAP_TOY_FAIL_MACH=M`` the trim raises at that Mach number; with
+  ``MAP_TOY_STALL_MACH=M`` a cold start (no ``initial``) at that Mach number and
+  a = 0 stalls ("stalled: ..."), as the real trim can far from its root; with
   ``MAP_TOY_SLEEP=S`` each call sleeps S seconds (to make runs overlap).
 """
 
@@ -137,6 +139,9 @@ def toy_trim(vehicle, mach, dynamic_pressure, acceleration=0.0, fuel_fraction=1.
     else:
         evaluations = 3 + round(200.0 * math.dist(start, v))
     converged, reason = True, "converged"
+    stall = os.environ.get("MAP_TOY_STALL_MACH")
+    if stall and float(stall) == mach and start is None and acceleration == 0.0:
+        converged, reason = False, "stalled: no step reduces the residual (toy, cold start)"
     mode = "scram" if mach >= 8.0 else "ram"
     if v[2] > 1.5:
         converged, reason = False, "at a limit: equivalence_ratio (no decrease)"

@@ -441,3 +441,23 @@ def test_stop_at_limit_skips_the_rest_of_a_line_past_a_physical_limit(vehicle, c
 def test_stop_at_limit_needs_lines_along_acceleration(vehicle):
     with pytest.raises(InputError, match="stop_at_limit"):
         build(vehicle, stop_at_limit=True, line="mach")
+
+
+def test_a_stalled_point_is_retried_from_the_next_converged_one(vehicle, calls, monkeypatch):
+    """Continuation backwards along the line: at Mach 8 and a = 0 the toy stalls from a cold
+    start; that first point of the line stalls, a = 2 converges (cold: no seed yet), and
+    a = 0 is trimmed again from the a = 2 trim and converges."""
+    monkeypatch.setenv("MAP_TOY_STALL_MACH", "8.0")
+    grid = {"mach": [7.0, 8.0], "acceleration": [0.0, 2.0], "fuel_fraction": [1.0],
+            "dynamic_pressure": [100e3]}
+    ds = build(vehicle, **grid).sel(mach=8.0).squeeze()
+    log = calls()
+    at8 = [start for point, start in log if point[2] == 8.0]
+    assert at8[0] is None and at8[1] is None  # a = 0 cold (stalls), a = 2 cold (no seed yet)
+    assert at8[2] == pytest.approx(solution(8.0, 100e3, 2.0, 1.0))  # a = 0 again, from a = 2
+    assert ds["converged"].values.tolist() == [True, True]
+    assert ds["evaluations"].values[0] > 12  # both trims of the retried point counted
+    # without warm starts nothing is retried
+    cold = build(vehicle, warm_start=False, **grid).sel(mach=8.0).squeeze()
+    assert cold["converged"].values.tolist() == [False, True]
+    assert str(cold["reason"].values[0]).startswith("stalled")
