@@ -25,6 +25,7 @@ Not pickle: a pickle runs code when read and breaks when the class changes.
 
 from __future__ import annotations
 
+import importlib.util
 import os
 from dataclasses import dataclass, field
 
@@ -79,8 +80,12 @@ def _netcdf_value(value):
     return str(value)
 
 
-def write(tables: SurrogateTables, path, version: str) -> None:
-    """Write the tables to a NetCDF file (see the module notes)."""
+def write(tables: SurrogateTables, path, version: str, engine: str | None = None) -> None:
+    """Write the tables to a NetCDF file (see the module notes).
+
+    ``engine``: ``"netcdf4"`` or ``"scipy"`` (NetCDF-3, no extra package);
+    default netCDF4 when it is installed, else scipy.
+    """
     import xarray as xr
 
     lines = _AXES
@@ -110,13 +115,20 @@ def write(tables: SurrogateTables, path, version: str) -> None:
         "scram_only": int(tables.scram_only),
         "acceleration_center": float(tables.acceleration_center),
         "acceleration_scale": float(tables.acceleration_scale),
-        "variables": " ".join(tables.coefficients),
+        # not "variables": scipy's NetCDF-3 writer keeps global attributes as attributes of
+        # its file object, and one named "variables" replaces its table of variables
+        "fitted_variables": " ".join(tables.coefficients),
         "modes": " ".join(k for k in tables.envelope if k != "any"),
         **{f"map_{k}": _netcdf_value(v) for k, v in tables.provenance.items()},
     }
     ds = xr.Dataset(data_vars, coords=coords, attrs=attrs)
     encoding = {name: {"_FillValue": None} for name in (*ds.data_vars, *ds.coords)}
-    ds.to_netcdf(os.fspath(path), encoding=encoding)
+    if engine is None:
+        engine = "netcdf4" if importlib.util.find_spec("netCDF4") else "scipy"
+    if engine not in ("netcdf4", "scipy"):
+        raise InputError("engine", engine, '"netcdf4" or "scipy"')
+    fmt = "NETCDF4" if engine == "netcdf4" else "NETCDF3_64BIT"
+    ds.to_netcdf(os.fspath(path), engine=engine, format=fmt, encoding=encoding)
 
 
 def read(path) -> SurrogateTables:
@@ -140,7 +152,7 @@ def read(path) -> SurrogateTables:
     version = int(ds.attrs.get("format_version", -1))
     if ds.attrs.get("format") != FORMAT or version != FORMAT_VERSION:
         raise InputError("path", path, f"a {FORMAT} file of format version {FORMAT_VERSION}")
-    names = str(ds.attrs["variables"]).split()
+    names = str(ds.attrs.get("fitted_variables", ds.attrs.get("variables", ""))).split()
     modes = str(ds.attrs.get("modes", "")).split()
 
     def values(name):

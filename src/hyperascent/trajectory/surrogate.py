@@ -153,7 +153,7 @@ class Surrogate:
         """
         return cls(read(path))
 
-    def save(self, path) -> None:
+    def save(self, path, engine: str | None = None) -> None:
         """Write the surrogate (coefficients, envelope, fitted data, provenance) to NetCDF.
 
         Parameters
@@ -161,10 +161,12 @@ class Surrogate:
         path : str or os.PathLike
             File to write (overwritten). :meth:`load` gives back a surrogate
             with identical results.
+        engine : str, optional
+            ``"netcdf4"`` or ``"scipy"`` (NetCDF-3); default netCDF4 when installed.
         """
         from hyperascent.maps.store import package_version
 
-        write(self._tables, path, package_version())
+        write(self._tables, path, package_version(), engine=engine)
 
     # --- ranges and descriptions -------------------------------------------------------
     @property

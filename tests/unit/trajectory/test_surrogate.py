@@ -311,11 +311,13 @@ def test_construction_errors():
         Surrogate.from_map(synthetic_map(trims=lambda M, a, f, q: np.zeros(M.shape, bool)))
 
 
-def test_save_and_load_round_trip_is_identical(tmp_path, exact):
+@pytest.mark.parametrize("engine", [None, "scipy"])
+def test_save_and_load_round_trip_is_identical(tmp_path, exact, engine):
+    """Default netCDF4, and scipy's NetCDF-3 (all a plain `pip install` has: the demo's case)."""
     ds = mixed_modes()
     s = Surrogate.from_map(ds)
     path = tmp_path / "surrogate.nc"
-    s.save(path)
+    s.save(path, engine=engine)
     loaded = Surrogate.load(path)
     points = random_points(s, 100, seed=5)
     for name in s.variables:
