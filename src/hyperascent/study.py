@@ -154,8 +154,9 @@ def run_ascent_study(out_dir, vehicle="max1a", grid: StudyGrid = DEMO_GRID, *,
     Returns
     -------
     dict
-        The files written, the fuel [kg] and time [s] of every method, the
-        time-domain check, and the wall time of each stage [s].
+        The files written, the fuel [kg] and time [s] of every method (None
+        for a method that could not fly the ascent), the time-domain check,
+        and the wall time of each stage [s]; also written to ``study.json``.
 
     Raises
     ------
@@ -231,7 +232,9 @@ def run_ascent_study(out_dir, vehicle="max1a", grid: StudyGrid = DEMO_GRID, *,
         "trims": counts.total, "trimmed": counts.trimmed,
         **_summary(runs, simulation, message, seconds),
     }
-    (out / "study.json").write_text(json.dumps(_finite(result), indent=2), encoding="utf-8")
+    result = _finite(result)  # NaN (a method that could not fly) -> None: strict JSON
+    (out / "study.json").write_text(json.dumps(result, indent=2, allow_nan=False),
+                                    encoding="utf-8")
     return result
 
 

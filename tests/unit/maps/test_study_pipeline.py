@@ -121,3 +121,22 @@ def test_the_real_demo_on_max1a(tmp_path):
     fuel = {run["label"]: run["fuel_used_kg"] for run in result["methods"]}
     assert fuel["direct"] is not None and fuel["direct"] > 0
     assert result["simulation"] is not None
+
+
+def test_a_method_that_cannot_fly_is_null_in_strict_json(tmp_path):
+    """A schedule the library refuses (a constant deceleration: no ascent) reports None with
+    its message, and study.json is strict JSON."""
+    grid = StudyGrid(mach=(8.0, 9.0), acceleration=(0.5, 1.0), fuel_fraction=(0.0, 1.0),
+                     fuel_fraction_start=1.0, nodes=5, simulation_nodes=2,
+                     constant_accelerations=(1.0, -1.0))
+    result = run_ascent_study(tmp_path, "max1a", grid, executor="serial", progress=False,
+                              trim_function=toy_trim)
+    text = (tmp_path / "study.json").read_text()
+    assert "NaN" not in text
+    loaded = json.loads(text)
+    fuel = {run["label"]: run["fuel_used_kg"] for run in loaded["methods"]}
+    assert fuel["direct"] is not None and fuel["direct"] > 0
+    refused = [run for run in loaded["methods"] if run["fuel_used_kg"] is None]
+    assert [run["label"] for run in refused] == ["constant a = -1 m/s^2"]
+    assert refused[0]["error"] and refused[0]["time_s"] is None
+    assert result["methods"] == loaded["methods"]
