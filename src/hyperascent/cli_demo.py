@@ -80,7 +80,7 @@ def _format(result: dict) -> str:
     for run in result["methods"]:
         fuel = run["fuel_used_kg"]
         shown = (f"{fuel:9.1f} kg in {run['time_s']:6.1f} s" if fuel is not None
-                 and math.isfinite(fuel) else f"not flown: {run['error']}")
+                 else f"not flown: {run['error']}")  # None: the study's results hold no NaN
         lines.append(f"  {run['label']:<28} {shown}")
     check = result["simulation"]
     if check:

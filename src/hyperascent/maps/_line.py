@@ -103,14 +103,11 @@ def beyond_limit_record(limit_point: tuple, limit_record: dict) -> dict:
         acceleration and its own reason.
     """
     reason = str(limit_record["reason"])
-    if reason.startswith("not trimmed: beyond"):
-        return {**empty_record(), "status": "infeasible", "converged": False,
-                "reason": reason, "evaluations": 0}
-    record = empty_record()
-    record.update(status="infeasible", converged=False, evaluations=0,
-                  reason=f"not trimmed: beyond the limit of this line at a = "
-                         f"{limit_point[3]:g} m/s^2 ({reason})")
-    return record
+    if not reason.startswith("not trimmed: beyond"):  # a skipped point passes its reason on
+        reason = f"not trimmed: beyond the limit of this line at a = {limit_point[3]:g} m/s^2 " \
+                 f"({reason})"
+    return {**empty_record(), "status": "infeasible", "converged": False, "reason": reason,
+            "evaluations": 0}
 
 
 def seed_from_record(record: dict) -> tuple[float, ...]:

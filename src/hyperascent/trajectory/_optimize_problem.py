@@ -91,9 +91,7 @@ class Problem:
         The lowest fuel fraction the model covers (0, or ``model.fuel_fraction_range``'s
         lower end), the starting one and their mean.
         """
-        covered = getattr(self.model, "fuel_fraction_range", None)
-        low = min(max(0.0, float(covered[0])) if covered is not None else 0.0,
-                  self.fuel_fraction_start)
+        low = min(self.fraction_bounds[0], self.fuel_fraction_start)
         return low, 0.5 * (low + self.fuel_fraction_start), self.fuel_fraction_start
 
     @property
@@ -104,12 +102,6 @@ class Problem:
             return 0.0, 1.0
         return max(0.0, float(covered[0])), min(1.0, float(covered[1]))
 
-    @staticmethod
-    def _clip(fraction) -> np.ndarray:
-        # to the physical [0, 1] only: a fraction outside the model's range is the model's
-        # to refuse (loudly), not to be clipped here
-        return np.clip(fraction, 0.0, 1.0)
-
     def fraction(self, burnt) -> np.ndarray:
         """Fuel on board f = f_1 − u / C [-] after burning ``burnt`` [kg]."""
         return self.fuel_fraction_start - np.asarray(burnt, dtype=float) / self.capacity
@@ -118,21 +110,21 @@ class Problem:
         """mdot_f at node(s) ``node`` [kg/s]; the fraction is clipped to [0, 1]."""
         p = self.path
         return np.asarray(self.model.fuel_mass_flow(
-            p.mach[node], acceleration, self._clip(fraction), p.dynamic_pressure[node]),
+            p.mach[node], acceleration, np.clip(fraction, 0.0, 1.0), p.dynamic_pressure[node]),
             dtype=float)
 
     def flow_gradient(self, node, acceleration, fraction) -> tuple[np.ndarray, np.ndarray]:
         """(∂mdot/∂a [kg/m], ∂mdot/∂f [kg/s]) at node(s) ``node``."""
         p = self.path
         grad = self.model.fuel_mass_flow_gradient(
-            p.mach[node], acceleration, self._clip(fraction), p.dynamic_pressure[node])
+            p.mach[node], acceleration, np.clip(fraction, 0.0, 1.0), p.dynamic_pressure[node])
         return np.asarray(grad[1], dtype=float), np.asarray(grad[2], dtype=float)
 
     def envelope(self, node, fraction) -> np.ndarray:
         """Largest trimmed acceleration at node(s) ``node`` [m/s^2] (NaN: never trims)."""
         p = self.path
         return np.asarray(self.model.max_acceleration(
-            p.mach[node], self._clip(fraction), p.dynamic_pressure[node]), dtype=float)
+            p.mach[node], np.clip(fraction, 0.0, 1.0), p.dynamic_pressure[node]), dtype=float)
 
     def envelope_slope(self, node, fraction) -> np.ndarray:
         """∂(max acceleration)/∂f by a central difference within :attr:`fraction_bounds` [m/s^2]."""
