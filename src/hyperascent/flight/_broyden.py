@@ -9,10 +9,21 @@ Broyden's ("good") method (Broyden, Math. Comp. 19, 1965; Dennis & Schnabel,
 
 SciPy's ``broyden1`` starts from a scaled identity and has no bounds, hence
 this small solver. Safeguards, in order: each step is cut back to the bounds
-(and by halves when the residual norm does not fall: a backtracking line
-search, Dennis & Schnabel §6.3), a non-finite residual (an infeasible point,
-say an unstarted engine) halves the step, and a stalled iteration refreshes
-the Jacobian by finite differences once before giving up.
+(and by halves when the residual does not fall enough: a backtracking line
+search on f = ||r||^2 / 2 with the Armijo condition f(x + t dx) <= f(x) +
+1e-4 t grad f . dx, grad f = J^T r, Dennis & Schnabel §6.3 and Alg. A6.3.1),
+a non-finite residual (an infeasible point, say an unstarted engine) halves
+the step, and a stalled iteration refreshes the Jacobian by finite
+differences once before giving up. Convergence is tested on the largest
+scaled residual, max |r_i| <= 1.
+
+The merit function is the sum of squares, not the largest residual: the
+Newton direction is a descent direction of f (grad f . dx = -||r||^2 for the
+full step), while the largest residual can grow along it when the model is
+inexact. Trim residuals have kinks (a wave meeting the cowl trailing edge
+changes the slope of the nozzle's pitching moment against ER by 30 % on
+MAX-1A at Mach 12); with the largest residual as the merit, every step across
+such a kink was refused and the trim stalled.
 """
 
 from __future__ import annotations
@@ -96,6 +107,15 @@ def _norm(r: np.ndarray) -> float:
     return float(np.max(np.abs(r))) if np.all(np.isfinite(r)) else np.inf
 
 
+def _merit(r: np.ndarray) -> float:
+    """Merit f = ||r||^2 / 2 of the scaled residual (inf where it is not finite) [-]."""
+    return 0.5 * float(r @ r) if np.all(np.isfinite(r)) else np.inf
+
+
+#: Sufficient-decrease constant of the Armijo condition (Dennis & Schnabel, Alg. A6.3.1).
+ARMIJO = 1e-4
+
+
 def broyden_solve(fun: Callable[[np.ndarray], np.ndarray], x0, *, tolerance, step, lower,
                   upper, max_evaluations: int = 60, max_halvings: int = 4) -> BroydenResult:
     """Solve fun(x) = 0 within max |fun_i(x)| / tolerance_i <= 1.
@@ -164,17 +184,21 @@ def broyden_solve(fun: Callable[[np.ndarray], np.ndarray], x0, *, tolerance, ste
             return done(x, r, False, f"no convergence within {max_evaluations} evaluations")
         if not np.all(np.isfinite(jac)):
             return done(x, r, False, "non-finite Jacobian (the model fails near this point)")
-        dx = _projected_newton_step(jac, r, x, lower, upper)
+        full = _projected_newton_step(jac, r, x, lower, upper)
         wanted = x + _newton_step(jac, r)
-        accepted = False
+        accepted, t = False, 1.0
+        f0 = _merit(r)
+        slope = float(r @ (jac @ full))  # grad f . dx of the model, < 0 for a descent step
+        sufficient = ARMIJO * slope if slope < 0.0 else 0.0
         for _ in range(max_halvings + 1):
+            dx = t * full
             if not np.any(dx):
                 break
             r_new = scaled(x + dx)
-            if _norm(r_new) < _norm(r):
+            if _merit(r_new) < f0 + t * sufficient:
                 accepted = True
                 break
-            dx = 0.5 * dx
+            t *= 0.5
             if count >= max_evaluations:
                 break
         if not accepted:

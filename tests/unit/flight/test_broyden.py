@@ -101,3 +101,24 @@ def test_stall_at_a_maximum_returns_its_jacobian():
 def test_converged_solve_carries_no_jacobian():
     out = _solve(lambda x: x - 3.0, [0.0], 1)
     assert out.converged and out.jacobian is None
+
+
+def test_step_across_a_kink_is_accepted_on_the_sum_of_squares():
+    """A residual whose slope changes just past the start (a wave meeting a trailing edge).
+
+    r = (2.9 (e - 1), 2 d + g(e) + 3), g' = -5 up to e = 1e-5 and -1 beyond: the
+    finite-difference Jacobian sees -5, so along the Newton step the largest residual
+    (the second) grows for every step length, while the sum of squares falls. A line
+    search on the largest residual refuses every step and stalls at the start; the
+    Armijo search on ||r||^2 / 2 takes the step, and Broyden's update learns the slope.
+    """
+    kink = 1e-5
+
+    def fun(x):
+        e, d = x
+        g = -5.0 * min(e, kink) - 1.0 * max(e - kink, 0.0)
+        return np.array([2.9 * (e - 1.0), 2.0 * d + g + 3.0])
+
+    out = _solve(fun, [0.0, 0.0], 2, step=np.full(2, 1e-6), max_evaluations=60)
+    assert out.converged, out.reason
+    assert out.x == pytest.approx([1.0, -1.0 + 0.5 * 4.0 * kink], abs=1e-9)
