@@ -1,14 +1,16 @@
-"""Figures of the isolator and combustor solution: profiles of M, p, T, Y_H2O and eta_c."""
+"""Figures of the isolator and combustor: profiles of M, p, T, Y_H2O and eta_c; mode regions."""
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 
+import numpy as np
 from matplotlib.figure import Figure
 
 from hyperascent.errors import InputError
 
-__all__ = ["plot_engine_profiles"]
+__all__ = ["plot_engine_profiles", "plot_mode_regions"]
 
 _PANELS = (
     ("mach", "Mach number [-]", 1.0),
@@ -67,4 +69,59 @@ def plot_engine_profiles(results, flowpath=None, figsize=None) -> Figure:
                              fontsize="small")
     axes[-1].set_xlabel("body x [m] (flow from left to right)")
     fig.suptitle("Isolator and combustor, stations 2 to 5")
+    return fig
+
+
+def plot_mode_regions(boundaries, figsize=(7.5, 4.8)) -> Figure:
+    """Scram, ram and unstart regions over (flight Mach, ER), like the paper's Figs. 10 and 16.
+
+    Parameters
+    ----------
+    boundaries : sequence of ModeBoundaries
+        Results of :func:`hyperascent.propulsion.modes.mode_boundaries_at_flight`
+        (or of :func:`~hyperascent.propulsion.modes.mode_boundaries`, plotted
+        over the station-2 Mach number when the flight Mach number is NaN), at
+        least two, in increasing Mach number.
+    figsize : tuple of float
+        Figure size [in].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One panel: ER [-] against Mach number; scram below the thermal-choking
+        limit, ram between it and the unstart limit, unstart above; each
+        computed limit marked (a limit beyond the searched range is drawn at
+        the range's top with an open marker).
+    """
+    items = list(boundaries)
+    if len(items) < 2 or not all(hasattr(b, "scram_limit") for b in items):
+        raise InputError("boundaries", boundaries, "two or more ModeBoundaries")
+    flight = all(not math.isnan(b.flight_mach) for b in items)
+    mach = np.array([b.flight_mach if flight else b.station_2.mach for b in items])
+    if np.any(np.diff(mach) <= 0.0):
+        raise InputError("boundaries", list(mach), "increasing Mach numbers")
+    top = max(b.equivalence_ratio_range[1] for b in items)
+    scram = np.array([b.scram_limit for b in items])
+    unstart = np.array([b.unstart_limit if not math.isnan(b.unstart_limit) else top
+                        for b in items])
+    scram_drawn = np.where(np.isnan(scram), 0.0, scram)
+    fig = Figure(figsize=figsize)
+    ax = fig.add_subplot(1, 1, 1)
+    ax.fill_between(mach, 0.0, scram_drawn, color="tab:blue", alpha=0.25, label="scram")
+    ax.fill_between(mach, scram_drawn, unstart, color="tab:orange", alpha=0.25, label="ram")
+    ax.fill_between(mach, unstart, top, color="tab:red", alpha=0.25, label="unstart")
+    reached = scram < top
+    ax.plot(mach[reached], scram[reached], "o-", color="tab:blue",
+            label="thermal choking of scram mode")
+    ax.plot(mach[~reached], np.full((~reached).sum(), top), "o", mfc="none",
+            color="tab:blue")
+    found = np.array([not math.isnan(b.unstart_limit) for b in items])
+    ax.plot(mach[found], unstart[found], "s-", color="tab:red", label="incipient unstart")
+    ax.set_xlabel("flight Mach number [-]" if flight else "isolator-entrance Mach number [-]")
+    ax.set_ylabel("equivalence ratio ER [-]")
+    ax.set_xlim(mach[0], mach[-1])
+    ax.set_ylim(0.0, top)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="upper left", fontsize=8)
+    fig.tight_layout()
     return fig

@@ -10,8 +10,9 @@ import hyperascent as ha
 from hyperascent.chemistry.store import default_table
 from hyperascent.errors import InputError
 from hyperascent.propulsion.engine import isolator_air_mass_flow, solve_engine
+from hyperascent.propulsion.modes import ModeBoundaries
 from hyperascent.propulsion.waves.states import FlowState
-from hyperascent.report.engine_figures import plot_engine_profiles
+from hyperascent.report.engine_figures import plot_engine_profiles, plot_mode_regions
 
 
 @pytest.fixture(scope="module")
@@ -41,3 +42,33 @@ def test_png_has_content(flowpath, tmp_path):
 def test_rejects_results_without_profiles():
     with pytest.raises(InputError):
         plot_engine_profiles({"bad": object()})
+
+
+def _boundaries(mach, scram, unstart):
+    state = FlowState(3.0, 900.0, 50e3, 0.0)
+    return ModeBoundaries(state, scram, unstart, (0.05, 3.0), 0.02, flight_mach=mach)
+
+
+def test_mode_regions_png_has_three_bands(tmp_path):
+    items = [_boundaries(5.0, 0.24, 0.9), _boundaries(6.0, 0.43, 1.4),
+             _boundaries(7.0, 0.75, float("nan")), _boundaries(10.0, 3.0, float("nan"))]
+    fig = plot_mode_regions(items)
+    ax = fig.axes[0]
+    assert ax.get_ylim() == (0.0, 3.0) and ax.get_xlim() == (5.0, 10.0)
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert {"scram", "ram", "unstart", "incipient unstart"} <= set(labels)
+    path = tmp_path / "modes.png"
+    fig.savefig(path, dpi=60)
+    img = matplotlib.image.imread(path)
+    assert len(np.unique(img[..., :3].reshape(-1, 3).round(2), axis=0)) > 20
+
+
+@pytest.mark.parametrize("items", [[], [object(), object()]])
+def test_mode_regions_need_two_boundaries(items):
+    with pytest.raises(InputError):
+        plot_mode_regions(items)
+
+
+def test_mode_regions_need_increasing_mach():
+    with pytest.raises(InputError):
+        plot_mode_regions([_boundaries(7.0, 0.7, 1.0), _boundaries(6.0, 0.4, 1.0)])
