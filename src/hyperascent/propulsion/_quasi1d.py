@@ -224,6 +224,10 @@ class FrozenThermo:
         return T0, float(p * np.exp((float(gas.s0(T0)) - float(gas.s0(T))) / gas.gas_constant))
 
 
+class StepBudgetError(RuntimeError):
+    """The integration spent its budget of right-hand sides (a collapsed step size)."""
+
+
 class Quasi1DSystem:
     """The ODE system dy/ds = f(s, y) of the module docstring.
 
@@ -242,7 +246,16 @@ class Quasi1DSystem:
         sum_j mdot'_j u_j [N/m]).
     constant_pressure : bool
         Replace the momentum equation by dp/ds = 0 (area from mass).
+
+    Attributes
+    ----------
+    max_rhs : float
+        Budget of right-hand-side evaluations; one more raises
+        :class:`StepBudgetError` (a step size that has collapsed must end the
+        integration instead of hanging the caller).
     """
+
+    max_rhs: float = float("inf")
 
     def __init__(self, thermo, area, hydraulic_diameter, friction_coefficient, wall_heat_flux,
                  injection, constant_pressure: bool):
@@ -274,6 +287,10 @@ class Quasi1DSystem:
     def derivatives(self, s: float, y: np.ndarray):
         """dy/ds and the frozen Mach number squared at (s, y)."""
         self.n_rhs += 1
+        if self.n_rhs > self.max_rhs:
+            raise StepBudgetError(
+                f"{self.n_rhs - 1} right-hand sides without reaching the end: the step size "
+                f"collapsed near s = {s:.9g} m")
         n = self.n
         u, p, T = float(y[0]), float(y[1]), float(y[2])
         mdot_k = y[3:3 + n]

@@ -438,6 +438,7 @@ def integrate_duct(
     s_eval=None,
     max_step: float = math.inf,
     state_observer: Callable[[float, np.ndarray], None] | None = None,
+    max_rhs: int = 200_000,
 ) -> DuctSolution:
     """Integrate the steady quasi-1-D reacting-flow ODEs along a duct.
 
@@ -501,6 +502,10 @@ def integrate_duct(
         position or on the full state (the Eq. (1) mixing closure of
         :mod:`hyperascent.propulsion.engine`, a state-dependent cf(s)) see
         where they are. It must not modify ``y``.
+    max_rhs : int, optional
+        Budget of right-hand-side evaluations, >= 1 (a scram duct takes 5 000-9 000):
+        past it the integration ends, not completed, with the reason "integration
+        failed ... the step size collapsed near s = ..." instead of crawling on.
 
     Returns
     -------
@@ -582,6 +587,9 @@ def integrate_duct(
         system = _ObservedSystem(thermo, area_fn, dh_fn, cf_fn, qw_fn, injection,
                                  constant_pressure)
         system.observer = state_observer
+    if int(max_rhs) != max_rhs or max_rhs < 1:
+        raise InputError("max_rhs", max_rhs, "an integer >= 1")
+    system.max_rhs = int(max_rhs)
     R_in = thermo.gas_constant(Y_in)
     mdot_in = p_in / (R_in * T_in) * u_in * A_in
     y0 = np.concatenate([[u_in, p_in, T_in], mdot_in * Y_in, [A_in] if constant_pressure else []])

@@ -390,3 +390,22 @@ def test_bad_inputs_name_the_argument():
         integrate_duct(_inlet(2.0), AREA, (0.0, 1.0), gas=PERFECT, method="RK45")
     with pytest.raises(InputError, match="mass_fractions"):
         integrate_duct(DuctInlet(600.0, 1e5, 900.0, AIR_Y), AREA, (0.0, 1.0), gas=PERFECT)
+
+
+def test_a_spent_budget_of_right_hand_sides_ends_the_integration():
+    """A step size that collapses must end the solve with a reason, not hang it."""
+    def area(s):
+        return AREA * (1.0 + 0.8 * s), AREA * 0.8
+
+    full = integrate_duct(_inlet(2.0), area, (0.0, 1.0), gas=PERFECT)
+    assert full.completed and full.n_rhs > 20
+    cut = integrate_duct(_inlet(2.0), area, (0.0, 1.0), gas=PERFECT, max_rhs=20)
+    assert not cut.completed and not cut.choked
+    assert "20 right-hand sides without reaching the end" in cut.reason
+    assert cut.n_rhs == 21
+
+
+@pytest.mark.parametrize("budget", [0, -5, 2.5])
+def test_budget_of_right_hand_sides_must_be_a_positive_integer(budget):
+    with pytest.raises(InputError, match="max_rhs"):
+        integrate_duct(_inlet(2.5), AREA, (0.0, 1.0), gas=PERFECT, max_rhs=budget)
