@@ -53,6 +53,14 @@ __all__ = ["SONIC_MARGIN", "Segment", "SegmentRunner", "shoot_ram"]
 
 #: Distance from M = 1 at which the subsonic integration stops and the supersonic restarts [-].
 SONIC_MARGIN = 0.01
+#: Absolute tolerance of the species mass flows in the engine's duct integrations, as a
+#: mass fraction [-]. With integrate_duct's default 1e-14, LSODA's step collapsed to
+#: 1e-11 m in the steep heat release at flight Mach 6.5, ER 0.419 (MAX-1A, q = 100
+#: kPa): the solve ran for more than 20 minutes. At 1e-10 it takes 1.0 s, as with
+#: BDF, Radau or RK45, and forces change by 2e-7 to 6e-6 (relative) in scram and
+#: ram cases: the relative tolerance (1e-6) governs. 1e-10 of a mass fraction is far
+#: below any species that matters to the heat release.
+SPECIES_ATOL = 1e-10
 #: Choke margin of the supersonic integrations [-].
 SUPERSONIC_MARGIN = 1e-3
 #: Bisection tolerance on M3 [-].
@@ -137,7 +145,8 @@ class SegmentRunner:
         sol = integrate_duct(
             inlet, area, (a, b), gas=self.mechanism, source_terms=self.closure.source,
             mass_addition=self.fuel, constant_pressure=not attached, choke_margin=margin,
-            rtol=self.rtol, s_eval=self._grid(a, b), state_observer=self.closure.observe,
+            rtol=self.rtol, species_atol=SPECIES_ATOL, s_eval=self._grid(a, b),
+            state_observer=self.closure.observe,
             **kwargs,
         )
         self.n_rhs += sol.n_rhs
