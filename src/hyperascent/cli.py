@@ -493,6 +493,9 @@ def build_parser() -> argparse.ArgumentParser:
     from hyperascent.cli_report import add_report_parser
 
     add_report_parser(sub, _Parser)
+    from hyperascent.cli_modes import add_modes_parser
+
+    add_modes_parser(sub, _Parser)
     return parser
 
 

@@ -144,3 +144,27 @@ def test_trim_engine_mode_reaches_the_trim(monkeypatch, capsys):
     assert main(["trim", "--mach", "8", "--engine-mode", "scram", "--json"]) == 2
     assert seen == ["scram"]
     assert "stop after the call" in capsys.readouterr().err
+
+
+def test_modes_json_and_figure_scram_only(tmp_path, capsys):
+    """Scram limits at two flight Mach numbers, the figure, and strict JSON (NaN -> null)."""
+    figure = tmp_path / "modes.png"
+    assert main(["modes", "--mach", "6,7", "--scram-only", "--tolerance", "0.2",
+                 "--figure", str(figure), "--json"]) == 0
+    captured = capsys.readouterr()
+    payload = json.loads(captured.out)
+    assert payload["vehicle"] == "MAX-1A" and payload["figure"] == str(figure)
+    low, high = payload["results"]
+    assert low["mach"] == 6.0 and high["mach"] == 7.0
+    assert 0.05 < low["scram_limit"] < high["scram_limit"] < 3.0  # choking recedes with Mach
+    assert low["unstart_limit"] is None  # not searched with --scram-only
+    assert {s["mode"] for s in low["samples"]} <= {"scram", "none"}
+    assert figure.stat().st_size > 10_000
+    assert "Mach  6.000: scram up to ER" in captured.err
+
+
+def test_modes_figure_needs_two_mach_numbers(tmp_path, capsys):
+    status = main(["modes", "--mach", "7", "--scram-only", "--tolerance", "0.5",
+                   "--figure", str(tmp_path / "one.png")])
+    assert status == 2
+    assert "--figure" in capsys.readouterr().err

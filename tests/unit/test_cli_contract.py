@@ -106,6 +106,7 @@ SLOW = {
     "test_optimize_json_has_every_schedule_and_the_optima_agree",
     ("report",): "tests/unit/report/test_report_html.py::"
     "test_report_json_lists_the_page_and_the_table",
+    ("modes",): "tests/unit/test_cli.py::test_modes_json_and_figure_scram_only",
 }
 
 #: A value out of the allowed range for every option that takes a number.
@@ -122,6 +123,8 @@ BAD_VALUES = {
     "--dpi": ["0"],
     "--workers": ["0"],
     "--nodes": ["1"],
+    "--er-max": ["0"],
+    "--tolerance": ["0"],
 }
 #: Reversed ranges of the map axes (START:STOP:NUM with START > STOP).
 REVERSED_AXES = {"--mach": "13:7:7", "--accel": "6:0:7", "--fuel": "1:0:3", "--q-kpa": "100:50:2"}
@@ -129,7 +132,7 @@ REVERSED_AXES = {"--mach": "13:7:7", "--accel": "6:0:7", "--fuel": "1:0:3", "--q
 NOT_NUMERIC = {"--vehicle", "--stl", "--figures", "--format", "--output", "--store", "--out",
                "--scheduler", "--line", "--json", "--no-warm-start", "--version",
                "--map", "--surrogate", "--method", "--scram-only", "--point",
-               "--engine-mode", "--stop-at-limit"}
+               "--engine-mode", "--stop-at-limit", "--figure"}
 
 
 def run(*args: str, cwd=None) -> subprocess.CompletedProcess:
