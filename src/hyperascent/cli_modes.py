@@ -49,16 +49,6 @@ def _checked(args):
     return [float(m) for m in mach]
 
 
-def _vehicle(reference: str):
-    from hyperascent.vehicle import PRESETS, VehicleFileError, load_vehicle
-
-    if reference not in PRESETS and not Path(reference).is_file():
-        presets = ", ".join(PRESETS)
-        raise VehicleFileError("--vehicle", reference,
-                               f"a preset name ({presets}) or an existing .toml vehicle file")
-    return load_vehicle(reference, field="--vehicle")
-
-
 def _number(value: float):
     return None if math.isnan(value) else float(value)
 
@@ -77,12 +67,15 @@ def _row(b) -> dict:
 def _command_modes(args: argparse.Namespace) -> None:
     from hyperascent.chemistry.store import default_table
     from hyperascent.propulsion.modes import mode_boundaries_at_flight
+    from hyperascent.vehicle import load_vehicle
 
     machs = _checked(args)
-    vehicle = _vehicle(args.vehicle)
+    vehicle = load_vehicle(args.vehicle, field="--vehicle")
     figure = Path(args.figure) if args.figure else None
     if figure is not None and not figure.parent.is_dir():
         raise ModesCommandError(f"--figure {figure}: no such folder {figure.parent}")
+    if figure is not None and len(machs) < 2:  # refused before any solve
+        raise ModesCommandError(f"--figure {figure}: needs two or more --mach values")
     table = default_table()
     results = []
     for mach in machs:
@@ -105,7 +98,7 @@ def _command_modes(args: argparse.Namespace) -> None:
             unstart = f"unstart from ER {b.unstart_limit:.3g}"
         print(f"Mach {mach:6.3f}: {scram}; {unstart} ({len(b.samples)} solves, "
               f"{b.seconds:.1f} s)", file=sys.stderr, flush=True)
-    if figure is not None and len(results) >= 2:
+    if figure is not None:
         from hyperascent.report.engine_figures import plot_mode_regions
 
         fig = plot_mode_regions(results)
@@ -114,8 +107,6 @@ def _command_modes(args: argparse.Namespace) -> None:
         except OSError as error:
             raise ModesCommandError(f"--figure {figure}: cannot write: "
                                     f"{error.strerror or error}") from None
-    elif figure is not None:
-        raise ModesCommandError(f"--figure {figure}: needs two or more --mach values")
     rows = [_row(b) for b in results]
     if args.json:
         print(json.dumps({"vehicle": vehicle.name, "dynamic_pressure_pa": args.q_kpa * 1e3,

@@ -55,14 +55,8 @@ def _checked(args) -> tuple[float, float] | None:
 
 def _vehicle_option(reference: str):
     """Load ``--vehicle``: a preset name or an existing TOML file (the error names the option)."""
-    from hyperascent.vehicle import PRESETS, VehicleFileError, load_vehicle
+    from hyperascent.vehicle import load_vehicle
 
-    if reference not in PRESETS and not Path(reference).is_file():
-        path_like = Path(reference).suffix.lower() == ".toml" or any(c in reference for c in "/\\")
-        presets = ", ".join(PRESETS)
-        allowed = (f"an existing vehicle file, or a preset name ({presets})" if path_like
-                   else f"a preset name ({presets}) or the path of a .toml vehicle file")
-        raise VehicleFileError("--vehicle", reference, allowed)
     return load_vehicle(reference, field="--vehicle")
 
 

@@ -294,6 +294,10 @@ def load_vehicle(reference: str, field: str = "vehicle") -> Vehicle:
     """
     path = Path(reference)
     if path.suffix.lower() == ".toml" or path.exists() or any(c in reference for c in "/\\"):
+        if not path.is_file():
+            raise VehicleFileError(
+                field, reference,
+                f"an existing vehicle file, or a preset name ({', '.join(PRESETS)})")
         return Vehicle.from_file(path)
     try:
         return Vehicle.from_preset(reference)
