@@ -482,6 +482,10 @@ class JetInCrossflow:
     ) -> JetInCrossflow:
         """Build the model for a vehicle: W = flowpath width, H = duct height at the injectors.
 
+        H is held downstream: where the row sits in (or upstream of) a diverging
+        duct, the wall images stay at the injector height and the plume's spread
+        over the added area is not modelled.
+
         Parameters
         ----------
         flowpath : hyperascent.vehicle.flowpath.Flowpath

@@ -166,7 +166,7 @@ class InjectorConfig(_Section):
     """One row of sonic hydrogen injectors on one wall."""
 
     distance_from_combustor_entrance: SmallLength = Field(
-        description="Distance of the injector row downstream of station 3 [m]."
+        description="Distance of the injector row downstream of station 3 [m], upstream of 5."
     )
     diameter: float = Field(gt=0.0, lt=0.5, description="Port diameter [m].")
     ports_per_metre: float = Field(gt=0.0, lt=1000.0, description="Ports per metre of width [1/m].")
@@ -210,12 +210,15 @@ class EngineConfig(_Section):
 
     @model_validator(mode="after")
     def _consistent(self):
-        if self.injectors.distance_from_combustor_entrance >= self.combustor.constant_area_length:
+        # the injector row may sit in either part of the combustor (station 3 to 5): a row
+        # in the diverging part burns in a flow already expanded (scram) or diffused (ram)
+        combustor_length = self.combustor.constant_area_length + self.combustor.divergent_length
+        if self.injectors.distance_from_combustor_entrance >= combustor_length:
             raise ValueError(
                 "injectors.distance_from_combustor_entrance = "
                 f"{self.injectors.distance_from_combustor_entrance} must lie inside the "
-                f"constant-area combustor (constant_area_length = "
-                f"{self.combustor.constant_area_length})"
+                f"combustor, upstream of station 5 (constant_area_length + divergent_length "
+                f"= {combustor_length:g})"
             )
         return self
 

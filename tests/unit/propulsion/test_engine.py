@@ -1,6 +1,7 @@
 """Isolator + combustor engine (station 2 to 5): scram mode, Eq. (1) closure, balances, inputs."""
 
 import math
+from importlib.resources import files
 
 import cantera as ct
 import numpy as np
@@ -208,3 +209,39 @@ def test_cold_air_does_not_autoignite(flowpath, table):
     result = solve(flowpath, table, 2.5, 800.0, 50e3, 0.5, ignition="autoignition",
                    mode="scram")
     assert result.combustion_efficiency == pytest.approx(0.0, abs=1e-9)
+
+
+def _max1a_with_injectors_at(distance):
+    text = (files("hyperascent.vehicle") / "presets" / "max1a.toml").read_text()
+    text = text.replace("distance_from_combustor_entrance = 0.14",
+                        f"distance_from_combustor_entrance = {distance}")
+    return ha.Vehicle.from_toml(text).flowpath
+
+
+def test_injectors_in_the_diverging_combustor_burn_what_chokes_the_constant_area(table):
+    """A row 0.6 m into the 4-deg section (1.8 m past station 3) heats an expanded flow.
+
+    At M2 = 3, T2 = 900 K, ER 0.6 the paper's layout (0.14 m past station 3)
+    chokes thermally in scram mode. Supersonic flow speeds up in the diverging
+    section before it meets the fuel, and the Rayleigh line of a faster flow
+    holds more heat before M = 1: the same fuel burns supersonically
+    (eta_c 0.965 measured), with the balances of station 2 to 5 kept.
+    """
+    published = _max1a_with_injectors_at(0.14)
+    downstream = _max1a_with_injectors_at(1.8)
+    assert published.stations[4] > downstream.injector_x > published.stations[5]
+    choked = solve(published, table, 3.0, 900.0, 70e3, 0.6, mode="scram")
+    assert not choked.feasible and "thermally choked" in choked.reason
+    res = solve(downstream, table, 3.0, 900.0, 70e3, 0.6, mode="scram")
+    assert res.mode == "scram" and res.feasible and res.mach_5 > 1.0
+    assert 0.9 < res.combustion_efficiency <= 1.0
+    prof = res.profiles
+    # no heat release upstream of the row: the total enthalpy is that of the air
+    upstream = prof.x_b > downstream.injector_x + 1e-9
+    assert np.allclose(prof.total_enthalpy[upstream], prof.total_enthalpy[0], rtol=1e-6)
+    fuel = prof.mass_flow[-1] - prof.mass_flow[0]
+    assert fuel == pytest.approx(0.6 * stoichiometric_fuel_air_ratio() * prof.mass_flow[0],
+                                 rel=5e-3)
+    I2, _ = stream_thrust(res, 2)
+    I5, _ = stream_thrust(res, 5)
+    assert I5 - I2 == pytest.approx(res.force_b[0], abs=1e-3 * I2)

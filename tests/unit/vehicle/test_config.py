@@ -72,9 +72,9 @@ def test_a_comment_does_not_change_the_identity_but_a_value_does():
         ),
         (
             lambda t: t.replace(
-                "distance_from_combustor_entrance = 0.14", "distance_from_combustor_entrance = 2.0"
+                "distance_from_combustor_entrance = 0.14", "distance_from_combustor_entrance = 4.2"
             ),
-            ["injectors.distance_from_combustor_entrance", "constant-area"],
+            ["injectors.distance_from_combustor_entrance", "4.2", "station 5", "= 4.2)"],
         ),
     ],
 )
