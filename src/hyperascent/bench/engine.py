@@ -2,9 +2,12 @@
 
 MAX-1A at Mach 8, q = 100 kPa, alpha = 2 deg, ER = 0.5 (scram mode), with the
 force model's default settings (:class:`hyperascent.flight.forces.ForceSettings`),
-and one ram-mode solve: Mach 6, q = 100 kPa, alpha = 0, ER 0.55, between the
-scram limit (0.44) and the unstart limit (0.70) of docs/engine.md. The engine
-entries carry the ODE right-hand sides and the chemistry-table look-ups.
+and one ram-mode solve with a sonic passage: the ram-capable layout of
+docs/engine.md (MAX-1B with its injector row 1.2 m into an 8-deg diverging
+combustor, :func:`ram_capable_vehicle`) at Mach 4.5, q = 75 kPa, alpha = 2 deg,
+ER 0.6 (neither preset has a ram band with all the fuel in the mixing field).
+The engine entries carry the ODE right-hand sides and the chemistry-table
+look-ups.
 The paper quotes about 5 s per force evaluation on a 2.6 GHz core; the ratio is
 reported as ``speedup_vs_paper``.
 """
@@ -12,6 +15,8 @@ reported as ``speedup_vs_paper``.
 from __future__ import annotations
 
 import math
+import re
+from importlib.resources import files
 
 from hyperascent.bench.timing import time_call
 from hyperascent.flight.condition import Controls, FlightCondition
@@ -21,12 +26,34 @@ from hyperascent.propulsion.inlet import solve_inlet
 from hyperascent.propulsion.nozzle import solve_nozzle
 from hyperascent.vehicle.vehicle import Vehicle
 
-__all__ = ["PAPER_FORCE_EVALUATION_TIME", "run_engine_benchmarks"]
+__all__ = ["PAPER_FORCE_EVALUATION_TIME", "ram_capable_vehicle", "run_engine_benchmarks"]
 
-#: Equivalence ratio of the ram-mode benchmark at Mach 6 (module docstring) [-].
-RAM_ER = 0.55
+#: Equivalence ratio of the ram-mode benchmark at Mach 4.5 (module docstring) [-].
+RAM_ER = 0.6
+#: Changes to the MAX-1B preset that make its combustor ram-capable (docs/engine.md,
+#: Limitations): the injector row where the duct has grown; the afterbody angle keeps
+#: the steeper body-side wall below the nose line.
+RAM_CAPABLE_LAYOUT = {"constant_area_length": 0.05, "divergent_length": 3.95,
+                      "divergence_angle_deg": 8.0, "distance_from_combustor_entrance": 1.2,
+                      "afterbody_angle_deg": 1.0}
 #: Time of one force evaluation of the original code [s] (paper §III.B, a 2.6 GHz core).
 PAPER_FORCE_EVALUATION_TIME = 5.0
+
+
+def ram_capable_vehicle() -> Vehicle:
+    """MAX-1B with its injector row 1.2 m into an 8-deg diverging combustor.
+
+    A study layout, not a preset: neither trimmed nor mapped (docs/vehicle-design.md).
+
+    Returns
+    -------
+    Vehicle
+        The MAX-1B preset with :data:`RAM_CAPABLE_LAYOUT` applied.
+    """
+    text = (files("hyperascent.vehicle") / "presets" / "max1b.toml").read_text()
+    for key, value in RAM_CAPABLE_LAYOUT.items():
+        text = re.sub(rf"^{key} = [0-9.]+", f"{key} = {value}", text, flags=re.MULTILINE)
+    return Vehicle.from_toml(text, source="MAX-1B, ram-capable layout")
 
 
 def run_engine_benchmarks(repeats: int = 3) -> list[dict]:
@@ -63,13 +90,15 @@ def run_engine_benchmarks(repeats: int = 3) -> list[dict]:
 
     comb = combustor()
 
-    ram_condition = FlightCondition.from_dynamic_pressure(mach=6.0, dynamic_pressure=100e3,
-                                                          alpha=0.0)
-    ram_inlet = solve_inlet(flowpath, 6.0, ram_condition.pressure, ram_condition.temperature,
-                            0.0, fan_waves=settings.fan_waves, min_strength=settings.min_strength)
+    ram_flowpath = ram_capable_vehicle().flowpath
+    ram_condition = FlightCondition.from_dynamic_pressure(mach=4.5, dynamic_pressure=75e3,
+                                                          alpha=math.radians(2.0))
+    ram_inlet = solve_inlet(ram_flowpath, 4.5, ram_condition.pressure,
+                            ram_condition.temperature, ram_condition.alpha,
+                            fan_waves=settings.fan_waves, min_strength=settings.min_strength)
 
     def ram():
-        return solve_engine(flowpath, ram_inlet.station_2, ram_inlet.mass_flow, RAM_ER,
+        return solve_engine(ram_flowpath, ram_inlet.station_2, ram_inlet.mass_flow, RAM_ER,
                             reference_pressure=ram_condition.pressure)
 
     def nozzle():
@@ -89,7 +118,8 @@ def run_engine_benchmarks(repeats: int = 3) -> list[dict]:
         {"name": "MAX-1A isolator + combustor, scram, ER 0.5 (Eq. 1 closure, LSODA)",
          **time_call(combustor, repeats), "mode": comb.mode, "ode_rhs": comb.n_rhs,
          "table_lookups": comb.n_table_lookups},
-        {"name": f"MAX-1A isolator + combustor, ram, M 6, ER {RAM_ER:g} (shooting on M3)",
+        {"name": f"MAX-1B ram-capable layout, isolator + combustor, ram, M 4.5, ER {RAM_ER:g} "
+                 f"(shooting on M3)",
          **time_call(ram, 1, warmup=0), "mode": ram_result.mode, "ode_rhs": ram_result.n_rhs,
          "table_lookups": ram_result.n_table_lookups, "trials": ram_result.iterations},
         {"name": "MAX-1A nozzle, wave tracking station 5 to 7 with plume boundary",

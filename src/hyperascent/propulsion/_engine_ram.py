@@ -21,7 +21,17 @@ region that carries no mass at the same pressure. In the combustor:
 2. *Attached phase.* The full quasi-1-D ODEs in the geometric duct from the
    reattachment point, stopped at M = 1 - ``SONIC_MARGIN``.
 
-A wrong M3 either reaches station 5 still subsonic (M3 too low: too much
+*Supersonic core first (dual-mode scram).* The weakest train is tried first:
+M3 from just below M2 down to 1 + 2 ``SONIC_MARGIN`` (``SUPERSONIC_SCAN_POINTS``).
+A supersonic core burns at constant pressure while separated, then runs
+attached; if it reaches station 5 supersonic without choking, bisection finds
+the largest such M3 next to a choking one (the weakest train that burns the
+fuel: the isolator rises only as far as the combustor needs), and that is the
+solution (mode "ram": isolator and combustor coupled, paper §II.B). If the
+weakest train tried chokes all the way down, or a trial ends subsonic, the
+subsonic shooting below decides.
+
+A wrong subsonic M3 either reaches station 5 still subsonic (M3 too low: too much
 pressure rise) or runs into the singularity at M = 1 (M3 too high, dM/dx > 0
 at 1 - eps). The boundary between the two is found by bisection on that sign;
 on it the flow passes the saddle point smoothly. The singular point of the
@@ -35,6 +45,11 @@ enthalpy, the composition moving along the manifold with p and h: the flow's
 own thermodynamics, so the step is symmetric about M_e = 1) and integrated
 supersonically to station 5. If even M3 = M3,ns chokes, the required pressure rise exceeds a
 normal shock's: incipient unstart.
+
+Limitation: the separated core keeps its pressure and area until it fills the
+duct, also in a diverging section upstream of the injectors, where a real core
+would re-expand; with the injectors in the constant-area section (the presets)
+the core fills the duct within centimetres of them.
 """
 
 from __future__ import annotations
@@ -67,6 +82,8 @@ SUPERSONIC_MARGIN = 1e-3
 M3_TOLERANCE = 1e-5
 #: Trial M3 of the coarse scan before the bisection.
 SCAN_POINTS = 4
+#: Trial M3 of the supersonic-core scan, from M2 down to 1 (dual-mode scram).
+SUPERSONIC_SCAN_POINTS = 5
 #: Position tolerance of the reattachment point [m].
 REATTACHMENT_TOLERANCE = 1e-6
 #: Largest trial M3 [-] (subsonic, away from the isolator's M3 = 1 point).
@@ -93,6 +110,7 @@ class RamOutcome:
     isolator: object = None
     sonic_s: float = math.nan
     slopes: tuple = (math.nan, math.nan)
+    supersonic: bool = False  # reached station 5 supersonic without choking
 
 
 class SegmentRunner:
@@ -226,7 +244,10 @@ def _trial(runner: SegmentRunner, air_tp, state2, Y_air, s3, s5, M3, duct_mass_f
         out.sonic_s = att.choke_position
         out.reason = f"reaches M = 1 - {SONIC_MARGIN:g} at s = {att.choke_position:.4g} m"
     elif att.completed:
-        out.reason = f"stays subsonic to station 5 (M5 = {att.mach[-1]:.4g})"
+        out.supersonic = bool(att.mach[-1] > 1.0)
+        out.reason = (f"reaches station 5 supersonic (M5 = {att.mach[-1]:.4g}) without "
+                      f"choking" if out.supersonic
+                      else f"stays subsonic to station 5 (M5 = {att.mach[-1]:.4g})")
     else:
         out.choked = True
         out.reason = att.reason
@@ -361,11 +382,54 @@ def _cross_sonic(runner: SegmentRunner, out: RamOutcome, s5: float) -> RamOutcom
     return out
 
 
+def _supersonic_core(trial, mach_2: float, iterations: int):
+    """Weakest shock train with a supersonic core that burns the fuel without choking.
+
+    Trials M3 from just below M2 down to 1 + 2 ``SONIC_MARGIN`` (module docstring,
+    dual-mode scram). Returns (RamOutcome or None, iterations).
+    """
+    top, bottom = mach_2 * (1.0 - 1e-3), 1.0 + 2.0 * SONIC_MARGIN
+    if top <= bottom:
+        return None, iterations
+    previous = None
+    for M3 in np.linspace(top, bottom, SUPERSONIC_SCAN_POINTS):
+        out = trial(float(M3))
+        iterations += 1
+        if out.supersonic:
+            if previous is None:
+                return out, iterations  # the weakest train tried already burns it
+            high, low = previous, out  # choked above, supersonic to 5 below
+            while abs(high.mach_3 - low.mach_3) > M3_TOLERANCE:
+                mid = trial(0.5 * (high.mach_3 + low.mach_3))
+                iterations += 1
+                if mid.supersonic:
+                    low = mid
+                elif mid.choked:
+                    high = mid
+                else:
+                    break
+            return low, iterations
+        if not out.choked:
+            return None, iterations  # subsonic to 5: the subsonic shooting decides
+        previous = out
+    return None, iterations
+
+
+def _dual_mode(outcome: RamOutcome, state2) -> RamOutcome:
+    p_ratio = outcome.isolator.pressure_ratio
+    outcome.reason = (f"ram mode (dual-mode, supersonic core): a shock train to M3 = "
+                      f"{outcome.mach_3:.6g} (p3/p2 = {p_ratio:.4g}) lets the core burn at "
+                      f"constant pressure; supersonic from station 3 to 5 (M5 = "
+                      f"{outcome.segments[-1].solution.mach[-1]:.4g})")
+    return outcome
+
+
 def shoot_ram(runner: SegmentRunner, air_tp, state2, Y_air, s3: float, s5: float,
               duct_mass_flow: float):
     """Shooting on M3 (module docstring). Returns (status, RamOutcome, iterations).
 
-    status is ``"ram"`` (converged, smooth sonic passage and supersonic to 5),
+    status is ``"ram"`` (converged: a supersonic core behind the weakest shock
+    train that does not choke, or a smooth sonic passage and supersonic to 5),
     ``"unstart"`` (M3,ns chokes), or ``"infeasible"`` (no sonic passage).
     """
     limit = isolator_limit(air_tp, state2.mach, state2.temperature)
@@ -377,15 +441,19 @@ def shoot_ram(runner: SegmentRunner, air_tp, state2, Y_air, s3: float, s5: float
     def trial(M3):
         return _trial(runner, air_tp, state2, Y_air, s3, s5, M3, duct_mass_flow)
 
-    # coarse scan from the weakest train (M3 near 1) down to the normal shock; bisect on
-    # the first change of outcome
+    # the weakest train first: a supersonic core behind a shock train (dual-mode scram)
+    dual, iterations = _supersonic_core(trial, state2.mach, 0)
+    if dual is not None:
+        return "ram", _dual_mode(dual, state2), iterations
+    # coarse scan from the weakest subsonic train (M3 near 1) down to the normal shock;
+    # bisect on the first change of outcome
     scan = np.linspace(hi, lo, SCAN_POINTS)
     outcomes = []
     for M3 in scan:
         outcomes.append(trial(float(M3)))
         if len(outcomes) > 1 and outcomes[-1].choked != outcomes[-2].choked:
             break
-    iterations = len(outcomes)
+    iterations += len(outcomes)
     if len(outcomes) == SCAN_POINTS and len({o.choked for o in outcomes}) == 1:
         last = outcomes[-1]
         if last.choked:

@@ -456,14 +456,15 @@ def solve_engine(
         else None
     dc = DuctClosure(table, walls, mechanism)
     grid = np.arange(0.0, s5, PROFILE_SPACING)[1:]
+    injector_area = float(area(s_inj)[0])
     runner = SegmentRunner(dc, area, mechanism, fuel, grid, friction, rtol)
 
-    def set_mixing(T, p, u, Y):
+    def set_mixing(T, p, u, Y, density=None):
         if fuel_duct <= 0.0:
             dc.clear_mixing()
             return
         gas.TPY = T, p, Y
-        rho = p / ((gas.cp_mass - gas.cv_mass) * T)
+        rho = p / ((gas.cp_mass - gas.cv_mass) * T) if density is None else density
         jic = JetInCrossflow.from_flowpath(flowpath, injector, crossflow_density=rho,
                                            crossflow_velocity=u, fuel_mass_flow=fuel_duct)
         dc.set_mixing(jic, s_inj, s5 - s_inj, closure, seed, injector.diameter)
@@ -506,9 +507,11 @@ def solve_engine(
     scram_reason = reason
     air_tp = ThermallyPerfectGas.from_mass_fractions(Y_air, mechanism)
     def prepare(T, p, u, Y):
-        # ram mode: mixing from the isolator exit state; ignition along the constant-
-        # pressure, non-reacting core, where the air temperature stays T3
-        set_mixing(T, p, u, Y)
+        # ram mode: mixing from the isolator exit state at the section-mean mass flux
+        # (the core fills only A3c of the injector section: at the core density the field
+        # would hold less fuel than the flow); ignition along the constant-pressure,
+        # non-reacting core, where the air temperature stays T3
+        set_mixing(T, p, u, Y, density=duct_mdot / (u * injector_area))
         s_grid = np.linspace(s_inj, s5, 401)
         if fuel_duct <= 0.0:
             dc.set_ignition(math.inf)

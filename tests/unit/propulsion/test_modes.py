@@ -69,10 +69,12 @@ def test_bad_search_settings_are_refused(flowpath, scram_limits, kwargs):
 
 
 @pytest.mark.slow
-def test_ram_band_lies_between_choking_and_unstart(flowpath, table):
-    """Mach 7: above the scram limit the shock train holds ram mode, then the engine unstarts."""
-    b = mode_boundaries_at_flight(flowpath, 7.0, 100e3, table=table, tolerance=0.1)
-    assert b.scram_limit < b.unstart_limit <= 3.0
-    modes = {mode for er, mode, _ in b.samples if b.scram_limit < er < b.unstart_limit}
-    assert "ram" in modes
-    assert all(mode == "unstart" for er, mode, _ in b.samples if er > b.unstart_limit)
+def test_unstart_follows_the_scram_limit_closely(flowpath, table):
+    """Mach 7: the paper's layout releases the heat at constant area, where a normal shock
+    leaves the flow on its Rayleigh line; above the scram limit only weak shock trains
+    (supersonic core) hold, within a sliver of ER, then the engine unstarts."""
+    b = mode_boundaries_at_flight(flowpath, 7.0, 100e3, table=table, tolerance=0.05)
+    assert b.scram_limit < b.unstart_limit <= b.scram_limit + 0.15
+    # above it nothing flies: the scram search's "none" (choked) and the ram search's unstart
+    assert not {mode for er, mode, _ in b.samples if er > b.unstart_limit} & {"scram", "ram"}
+    assert "unstart" in {mode for er, mode, _ in b.samples if er > b.unstart_limit}

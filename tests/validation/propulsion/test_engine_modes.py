@@ -1,8 +1,12 @@
-"""Engine mode logic at MAX-1A geometry: scram limit, ram shooting, incipient unstart.
+"""Engine mode logic: scram limit, the two ram branches (supersonic core, sonic passage), unstart.
 
-Station-2 states of a Mach 3 isolator entrance (T2 = 900 K, p2 = 70 kPa: a
-flight Mach of about 7 after the inlet). The numbers are what the model gives
-(not tuned); the tests check the mode logic and its continuity.
+MAX-1A geometry (the paper's layout: injectors 0.14 m into the constant-area
+section) with station-2 states of a Mach 3 isolator entrance (T2 = 900 K,
+p2 = 70 kPa: a flight Mach of about 7 after the inlet). The sonic passage is
+shown on a ram-capable layout: MAX-1B with its injector row 1.2 m into an 8-deg
+diverging combustor (``ram_capable_vehicle``, docs/engine.md), at flight Mach 4.5. The
+numbers are what the model gives (not tuned); the tests check the mode logic
+and its continuity.
 """
 
 
@@ -11,11 +15,16 @@ import numpy as np
 import pytest
 
 import hyperascent as ha
+from hyperascent.bench.engine import ram_capable_vehicle
 from hyperascent.chemistry.store import default_table
 from hyperascent.constants import DEFAULT_MECHANISM
+from hyperascent.flight.condition import FlightCondition
+from hyperascent.flight.forces import ForceSettings
 from hyperascent.gas.thermo import ThermallyPerfectGas
 from hyperascent.propulsion.engine import isolator_air_mass_flow, solve_engine
+from hyperascent.propulsion.inlet import solve_inlet
 from hyperascent.propulsion.isolator import isolator_limit
+from hyperascent.propulsion.modes import mode_boundaries
 from hyperascent.propulsion.waves.states import FlowState
 
 
@@ -56,15 +65,71 @@ def test_choked_scram_and_unstart_at_high_er(flowpath, table):
 
 
 @pytest.fixture(scope="module")
-def ram(flowpath, table):
-    return solve(flowpath, table, 3.0, 900.0, 70e3, 0.6)
+def ram_case(table):
+    """Flight Mach 4.5, q = 75 kPa, alpha = 2 deg, ER 0.6 on the ram-capable layout."""
+    flowpath = ram_capable_vehicle().flowpath
+    alpha = np.radians(2.0)
+    condition = FlightCondition.from_dynamic_pressure(mach=4.5, dynamic_pressure=75e3,
+                                                      alpha=alpha)
+    settings = ForceSettings()
+    inlet = solve_inlet(flowpath, 4.5, condition.pressure, condition.temperature, alpha,
+                        fan_waves=settings.fan_waves, min_strength=settings.min_strength)
+    result = solve_engine(flowpath, inlet.station_2, inlet.mass_flow, 0.6, table=table,
+                          reference_pressure=0.0)
+    return flowpath, inlet.station_2, result
+
+
+@pytest.fixture(scope="module")
+def ram(ram_case):
+    return ram_case[2]
+
+
+def test_a_weak_shock_train_carries_the_fuel_just_past_the_scram_limit(flowpath, table):
+    """ER 0.55 at M2 = 3: scram chokes; a supersonic core behind a weak train burns it.
+
+    The core burns at constant pressure while separated, fills the duct, and stays
+    supersonic to station 5 (measured: M3 = 2.997, p3/p2 = 1.005, eta_c 0.983).
+    """
+    assert not solve(flowpath, table, 3.0, 900.0, 70e3, 0.55, mode="scram").feasible
+    res = solve(flowpath, table, 3.0, 900.0, 70e3, 0.55)
+    assert res.mode == "ram" and res.feasible and "supersonic core" in res.reason
+    limit = isolator_limit(ThermallyPerfectGas.air(), 3.0, 900.0)
+    assert 1.0 < res.mach_3 < 3.0
+    assert 1.0 < res.isolator_pressure_ratio < limit.pressure_ratio
+    assert 0.9 < res.combustion_efficiency <= 1.0
+    prof = res.profiles
+    assert np.all(prof.mach[prof.x_b <= flowpath.stations[3]] > 1.0)  # supersonic 3 to 5
+    assert np.isnan(res.sonic_x)
+    fuel = prof.mass_flow[-1] - prof.mass_flow[0]
+    assert fuel == pytest.approx(res.fuel_mass_flow * prof.mass_flow[0] / res.air_mass_flow,
+                                 rel=5e-3)
+    gas = ct.Solution(DEFAULT_MECHANISM)
+    gas.TPX = 298.0, 1e5, "H2:1"
+    e_in = prof.mass_flow[0] * prof.total_enthalpy[0] + fuel * gas.enthalpy_mass
+    assert prof.mass_flow[-1] * prof.total_enthalpy[-1] == pytest.approx(
+        e_in, abs=5e-3 * abs(prof.mass_flow[0] * prof.total_enthalpy[0]))
 
 
 @pytest.mark.slow
-def test_ram_mode_between_the_scram_limit_and_unstart(ram, flowpath):
+def test_no_ram_band_with_the_heat_released_at_constant_area(flowpath, table):
+    """A normal shock keeps mass flux, stream thrust and h0: the flow behind it is on the
+    Rayleigh line of the flow ahead, so heat released at constant area chokes both at the
+    same ER. With the paper's layout the unstart limit sits at the scram limit, apart from
+    the weak-train sliver (docs/engine.md)."""
+    state = FlowState(3.0, 900.0, 70e3, 0.0)
+    b = mode_boundaries(flowpath, state, isolator_air_mass_flow(flowpath, state),
+                        reference_pressure=0.0, equivalence_ratio_range=(0.3, 1.5),
+                        tolerance=0.02, table=table)
+    assert 0.3 < b.scram_limit < b.unstart_limit
+    assert b.unstart_limit - b.scram_limit < 0.15
+
+
+@pytest.mark.slow
+def test_ram_mode_between_the_scram_limit_and_unstart(ram_case):
+    flowpath, state, ram = ram_case
     assert ram.mode == "ram" and ram.feasible and ram.converged
     assert "no scram solution" in ram.reason and "ram mode" in ram.reason
-    limit = isolator_limit(ThermallyPerfectGas.air(), 3.0, 900.0)
+    limit = isolator_limit(ThermallyPerfectGas.air(), state.mach, state.temperature)
     assert limit.mach_3 <= ram.mach_3 < 1.0
     assert 1.0 < ram.isolator_pressure_ratio <= limit.pressure_ratio
     assert ram.mach_5 > 1.0
@@ -74,14 +139,17 @@ def test_ram_mode_between_the_scram_limit_and_unstart(ram, flowpath):
 
 
 @pytest.mark.slow
-def test_ram_mode_reports_whether_the_shock_train_fits(ram, flowpath):
+def test_ram_mode_reports_whether_the_shock_train_fits(ram_case):
     """Waltrup-Billig "checks the length" (PHYSICS.md): reported, with the reason's note."""
+    flowpath, _, ram = ram_case
     assert ram.isolator_length == pytest.approx(flowpath.stations[2] - flowpath.stations[3])
     assert ram.shock_train_length > 0.0
-    # docs/engine.md: a 4.7 m train for this rise against the 2.4 m isolator
-    assert ram.shock_train_length == pytest.approx(4.7, abs=0.1)
-    assert ram.shock_train_fits is False
-    assert "longer than the isolator" in ram.reason
+    # docs/engine.md: a 3.9 m train for this rise, inside MAX-1B's 4 m isolator (sized
+    # for it); MAX-1A's 2.4 m isolator would not hold it
+    assert ram.shock_train_length == pytest.approx(3.92, abs=0.05)
+    assert ram.isolator_length == pytest.approx(4.0)
+    assert ram.shock_train_fits is True
+    assert "longer than the isolator" not in ram.reason
 
 
 def test_no_shock_train_outside_ram_mode(flowpath, table):
@@ -94,16 +162,25 @@ def test_no_shock_train_outside_ram_mode(flowpath, table):
 def test_ram_mode_passes_smoothly_through_mach_1(ram):
     up, down = ram.sonic_slopes
     assert up > 0.0 and down > 0.0  # accelerating on both sides
-    assert down == pytest.approx(up, rel=0.3)  # dM/dx continuous to the secant resolution
     prof = ram.profiles
     sub = prof.mach < 1.0
     assert np.any(sub) and np.any(~sub)
     # one subsonic-to-supersonic transition in the combustor
     assert np.count_nonzero(np.diff(sub.astype(int)) == -1) == 1
+    # dM/ds (s downstream = -x) on the last subsonic profile interval and on the first
+    # supersonic one clear of the zero-length conjugate step (M > 1.03); the secants of
+    # sonic_slopes straddle that step's restart (measured here 0.92 and 2.03 1/m)
+    s, mach = -prof.x_b, prof.mach
+    last = int(np.nonzero(sub)[0][-1])
+    first = last + 1 + int(np.nonzero(mach[last + 1:] > 1.03)[0][0])
+    slope_sub = (mach[last] - mach[last - 1]) / (s[last] - s[last - 1])
+    slope_sup = (mach[first + 1] - mach[first]) / (s[first + 1] - s[first])
+    assert slope_sup == pytest.approx(slope_sub, rel=0.3)  # measured 0.86 and 0.97 1/m
 
 
 @pytest.mark.slow
-def test_ram_mode_balances(ram, flowpath):
+def test_ram_mode_balances(ram_case):
+    flowpath, _, ram = ram_case
     prof = ram.profiles
     width = flowpath.width
 
