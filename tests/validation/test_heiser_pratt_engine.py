@@ -114,7 +114,7 @@ def engine_components(engine, fuel_stagnation_temperature: float) -> EngineCompo
     inputs = st.CycleInputs(
         temperature_0=T0, pressure_0=p0, velocity_0=V0, psi=psi, compression_efficiency=eta_c,
         cp_c=cp_c, R_c=R0, fuel_air_ratio=f, burner_efficiency=duct.combustion_efficiency,
-        cp_b=cp_b, R_b=R5, friction=2.0 * shear / (m3 * u3), fuel_velocity_ratio=0.0,
+        cp_b=cp_b, R_b=R5, friction=_friction(shear, m3 * u3), fuel_velocity_ratio=0.0,
         fuel_total_enthalpy=h_fuel, area_ratio=A5 / A3,
         wall_pressure_ratio=p_dA / (p5 * (A5 - A3)), expansion_efficiency=eta_e, cp_e=cp_e,
         R_e=R5, exit_pressure=p7)
@@ -135,6 +135,16 @@ def engine_components(engine, fuel_stagnation_temperature: float) -> EngineCompo
         station_5=(T5, p5, u5), station_7=(T7, p7, u7),
         exit_thrust_flux=nozzle.exit_fluxes["momentum_x"] - p0 * nozzle.exit_fluxes["height"],
         freestream_momentum=m0 * V0 * math.cos(free.flow_angle))
+
+
+def _friction(shear: float, momentum_flux: float) -> float:
+    """H&P's burner friction term 2 tau A_w / (mdot3 u3) [-] from the duct's momentum residual.
+
+    Without friction the residual is round-off (-2e-8 measured at Mach 12), which the
+    cycle, asking for >= 0, would refuse: residuals within 1e-6 of zero are zero.
+    """
+    value = 2.0 * shear / momentum_flux
+    return 0.0 if abs(value) < 1e-6 else value
 
 
 def control_volume_thrust(c: EngineComponents) -> float:
