@@ -60,8 +60,10 @@ def _row(b) -> dict:
                           "pressure_Pa": b.station_2.pressure},
             "air_mass_flow_kg_s": b.air_mass_flow, "solves": len(b.samples),
             "seconds": b.seconds,
-            "samples": [{"equivalence_ratio": er, "mode": mode, "reason": reason}
-                        for er, mode, reason in b.samples]}
+            "samples": [{"equivalence_ratio": er, "mode": mode, "reason": reason,
+                         "search": search}
+                        for (er, mode, reason), search in zip(b.samples, b.sample_searches,
+                                                              strict=True)]}
 
 
 def _command_modes(args: argparse.Namespace) -> None:

@@ -60,7 +60,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import brentq
 
-from hyperascent.errors import HyperAscentError
+from hyperascent.errors import HyperAscentError, InputError
 from hyperascent.propulsion.combustor import DuctInlet, DuctSolution, integrate_duct
 from hyperascent.propulsion.isolator import isolator_exit_state, isolator_limit
 
@@ -237,7 +237,16 @@ def _trial(runner: SegmentRunner, air_tp, state2, Y_air, s3, s5, M3, duct_mass_f
             inlet = DuctInlet(T, p, u, _realisable(Y))
             # keep only the separated part upstream of the reattachment
             out.segments[-1] = Segment(_truncate(sep, start, j), "separated", False)
-    att = runner.run(inlet, start, s5, attached=True, margin=SONIC_MARGIN)
+    try:
+        att = runner.run(inlet, start, s5, attached=True, margin=SONIC_MARGIN)
+    except InputError as error:
+        if error.name != "inlet.velocity":
+            raise
+        # the core fills the duct within SONIC_MARGIN of M = 1: the attached ODEs cannot
+        # start at their singular point; still heated there, the flow chokes (M3 too high)
+        out.choked = True
+        out.reason = f"reattaches at M = 1 -/+ {SONIC_MARGIN:g} at s = {start:.4g} m"
+        return out
     out.segments.append(Segment(att, "attached", runner.friction))
     if att.choked:
         out.choked = True

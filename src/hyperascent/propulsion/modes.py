@@ -59,6 +59,11 @@ class ModeBoundaries:
         Bracket width at which the bisections stop [-].
     samples : tuple of (float, str, str)
         Every engine solve: (ER [-], mode, reason), in the order they ran.
+    sample_searches : tuple of str
+        For each sample, the search that ran it: ``"scram"`` (the scram-limit
+        bisection, which asks for scram mode only: its "none" means no scram
+        solution) or ``"auto"`` (the unstart bisection: scram, else ram, else
+        unstart or "none", no steady solution at all).
     seconds : float
         Wall time of all the solves [s].
     flight_mach : float
@@ -79,6 +84,7 @@ class ModeBoundaries:
     flight_mach: float = math.nan
     air_mass_flow: float = math.nan
     reference_pressure: float = math.nan
+    sample_searches: tuple = field(default=(), repr=False)
 
 
 def _bisect(low: float, high: float, above, tolerance: float) -> float:
@@ -131,7 +137,7 @@ def mode_boundaries(flowpath, station_2: FlowState, air_mass_flow: float, *,
                          "(low, high) with 0 < low < high")
     tolerance = float(require_in_range("tolerance", tolerance, 0.0, high - low,
                                        low_inclusive=False))
-    samples = []
+    samples, searches = [], []
     started = time.perf_counter()
 
     def solve(er: float, mode: str):
@@ -139,6 +145,7 @@ def mode_boundaries(flowpath, station_2: FlowState, air_mass_flow: float, *,
                               reference_pressure=reference_pressure, mode=mode,
                               **engine_options)
         samples.append((er, result.mode, result.reason))
+        searches.append(mode)
         return result
 
     def chokes(er: float) -> bool:
@@ -163,7 +170,7 @@ def mode_boundaries(flowpath, station_2: FlowState, air_mass_flow: float, *,
                                                                   tolerance)
     return ModeBoundaries(station_2, scram_limit, unstart_limit, (low, high), tolerance,
                           tuple(samples), time.perf_counter() - started, float(flight_mach),
-                          float(air_mass_flow), float(reference_pressure))
+                          float(air_mass_flow), float(reference_pressure), tuple(searches))
 
 
 def mode_boundaries_at_flight(flowpath, mach: float, dynamic_pressure: float, *,

@@ -89,9 +89,11 @@ def plot_mode_regions(boundaries, figsize=(7.5, 4.8)) -> Figure:
     -------
     matplotlib.figure.Figure
         One panel: ER [-] against Mach number; scram below the thermal-choking
-        limit, ram between it and the unstart limit, unstart above; each
-        computed limit marked (a limit beyond the searched range is drawn at
-        the range's top with an open marker).
+        limit, unstart above the unstart limit; each computed limit marked (a
+        limit beyond the searched range is drawn at the range's top with an
+        open marker). Between the limits, the solves of the unstart search
+        (``sample_searches`` "auto") are marked: ram (filled) and no steady
+        solution ("none", crosses), since the band is not all ram.
     """
     items = list(boundaries)
     if len(items) < 2 or not all(hasattr(b, "scram_limit") for b in items):
@@ -108,7 +110,21 @@ def plot_mode_regions(boundaries, figsize=(7.5, 4.8)) -> Figure:
     fig = Figure(figsize=figsize)
     ax = fig.add_subplot(1, 1, 1)
     ax.fill_between(mach, 0.0, scram_drawn, color="tab:blue", alpha=0.25, label="scram")
-    ax.fill_between(mach, scram_drawn, unstart, color="tab:orange", alpha=0.25, label="ram")
+    ax.fill_between(mach, scram_drawn, unstart, color="tab:orange", alpha=0.12,
+                    label="between the limits")
+    ram_found = none_found = False
+    for m, b, s_lim in zip(mach, items, scram_drawn, strict=True):
+        auto = [(er, mode) for (er, mode, _), search
+                in zip(b.samples, b.sample_searches, strict=False) if search == "auto"]
+        ram = [er for er, mode in auto if mode == "ram"]
+        none = [er for er, mode in auto if mode == "none" and er >= s_lim]
+        ax.plot([m] * len(ram), ram, "o", color="tab:orange", mec="k", ms=6, zorder=3)
+        ax.plot([m] * len(none), none, "x", color="0.3", ms=6, zorder=3)
+        ram_found, none_found = ram_found or bool(ram), none_found or bool(none)
+    if ram_found:
+        ax.plot([], [], "o", color="tab:orange", mec="k", ms=6, label="ram")
+    if none_found:
+        ax.plot([], [], "x", color="0.3", ms=6, label="no steady solution (none)")
     ax.fill_between(mach, unstart, top, color="tab:red", alpha=0.25, label="unstart")
     reached = scram < top
     ax.plot(mach[reached], scram[reached], "o-", color="tab:blue",

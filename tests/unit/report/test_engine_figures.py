@@ -51,7 +51,10 @@ def test_rejects_results_without_profiles():
 
 def _boundaries(mach, scram, unstart):
     state = FlowState(3.0, 900.0, 50e3, 0.0)
-    return ModeBoundaries(state, scram, unstart, (0.05, 3.0), 0.02, flight_mach=mach)
+    # a scram-search "none" (no scram solution) and the unstart search's ram and none
+    samples = ((scram + 0.1, "none", ""), (scram + 0.01, "ram", ""), (scram + 0.05, "none", ""))
+    return ModeBoundaries(state, scram, unstart, (0.05, 3.0), 0.02, samples=samples,
+                          flight_mach=mach, sample_searches=("scram", "auto", "auto"))
 
 
 def test_mode_regions_png_has_three_bands(tmp_path):
@@ -61,7 +64,15 @@ def test_mode_regions_png_has_three_bands(tmp_path):
     ax = fig.axes[0]
     assert ax.get_ylim() == (0.0, 3.0) and ax.get_xlim() == (5.0, 10.0)
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert {"scram", "ram", "unstart", "incipient unstart"} <= set(labels)
+    assert {"scram", "ram", "unstart", "incipient unstart", "between the limits",
+            "no steady solution (none)"} <= set(labels)
+    # only the unstart search's solves are marked: one ram and one none per Mach number
+    # below the top of the range (the scram search's "none" means no scram solution only)
+    ram = [line for line in ax.lines if line.get_marker() == "o"
+           and line.get_color() == "tab:orange" and len(line.get_xdata())]
+    assert sum(len(line.get_ydata()) for line in ram) == 4  # one per Mach number
+    crosses = [line for line in ax.lines if line.get_marker() == "x" and len(line.get_xdata())]
+    assert sum(len(line.get_ydata()) for line in crosses) == 4  # one per Mach number
     path = tmp_path / "modes.png"
     fig.savefig(path, dpi=60)
     img = matplotlib.image.imread(path)

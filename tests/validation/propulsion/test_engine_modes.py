@@ -211,3 +211,22 @@ def test_scram_limit_moves_continuously_with_mach_2(flowpath, table):
     assert all(0.3 < er < 1.2 for er in limits)
     steps = np.diff(limits)
     assert np.all(np.abs(steps) < 0.25)  # continuous: no jump between neighbours
+
+
+@pytest.mark.slow
+def test_a_core_filling_the_duct_at_sonic_speed_is_a_choke_not_an_error(table):
+    """Mach 5.5, ER 1.3 on the ram-capable layout: a supersonic-core trial fills the duct at
+    M = 1.006, where the attached ODEs cannot start; it counts as a choke, and the solve
+    ends with the subsonic shooting's own answer (no sonic passage) instead of the
+    inlet-Mach error it gave before."""
+    flowpath = ram_capable_vehicle().flowpath
+    alpha = np.radians(2.0)
+    condition = FlightCondition.from_dynamic_pressure(mach=5.5, dynamic_pressure=75e3,
+                                                      alpha=alpha)
+    settings = ForceSettings()
+    inlet = solve_inlet(flowpath, 5.5, condition.pressure, condition.temperature, alpha,
+                        fan_waves=settings.fan_waves, min_strength=settings.min_strength)
+    result = solve_engine(flowpath, inlet.station_2, inlet.mass_flow, 1.3, table=table,
+                          reference_pressure=0.0)
+    assert result.mode == "none" and "no sonic passage" in result.reason
+    assert "inlet.velocity" not in result.reason
