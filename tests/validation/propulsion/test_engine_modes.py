@@ -64,19 +64,24 @@ def test_choked_scram_and_unstart_at_high_er(flowpath, table):
     assert res.station_5 is None
 
 
+def solve_ram_layout(table, mach, er):
+    """The ram-capable layout behind its inlet at q = 75 kPa, alpha = 2 deg, ER ``er``."""
+    flowpath = ram_capable_vehicle().flowpath
+    alpha = np.radians(2.0)
+    condition = FlightCondition.from_dynamic_pressure(mach=mach, dynamic_pressure=75e3,
+                                                      alpha=alpha)
+    settings = ForceSettings()
+    inlet = solve_inlet(flowpath, mach, condition.pressure, condition.temperature, alpha,
+                        fan_waves=settings.fan_waves, min_strength=settings.min_strength)
+    result = solve_engine(flowpath, inlet.station_2, inlet.mass_flow, er, table=table,
+                          reference_pressure=0.0)
+    return flowpath, inlet.station_2, result
+
+
 @pytest.fixture(scope="module")
 def ram_case(table):
     """Flight Mach 4.5, q = 75 kPa, alpha = 2 deg, ER 0.6 on the ram-capable layout."""
-    flowpath = ram_capable_vehicle().flowpath
-    alpha = np.radians(2.0)
-    condition = FlightCondition.from_dynamic_pressure(mach=4.5, dynamic_pressure=75e3,
-                                                      alpha=alpha)
-    settings = ForceSettings()
-    inlet = solve_inlet(flowpath, 4.5, condition.pressure, condition.temperature, alpha,
-                        fan_waves=settings.fan_waves, min_strength=settings.min_strength)
-    result = solve_engine(flowpath, inlet.station_2, inlet.mass_flow, 0.6, table=table,
-                          reference_pressure=0.0)
-    return flowpath, inlet.station_2, result
+    return solve_ram_layout(table, 4.5, 0.6)
 
 
 @pytest.fixture(scope="module")
@@ -219,14 +224,6 @@ def test_a_core_filling_the_duct_at_sonic_speed_is_a_choke_not_an_error(table):
     M = 1.006, where the attached ODEs cannot start; it counts as a choke, and the solve
     ends with the subsonic shooting's own answer (no sonic passage) instead of the
     inlet-Mach error it gave before."""
-    flowpath = ram_capable_vehicle().flowpath
-    alpha = np.radians(2.0)
-    condition = FlightCondition.from_dynamic_pressure(mach=5.5, dynamic_pressure=75e3,
-                                                      alpha=alpha)
-    settings = ForceSettings()
-    inlet = solve_inlet(flowpath, 5.5, condition.pressure, condition.temperature, alpha,
-                        fan_waves=settings.fan_waves, min_strength=settings.min_strength)
-    result = solve_engine(flowpath, inlet.station_2, inlet.mass_flow, 1.3, table=table,
-                          reference_pressure=0.0)
+    _, _, result = solve_ram_layout(table, 5.5, 1.3)
     assert result.mode == "none" and "no sonic passage" in result.reason
     assert "inlet.velocity" not in result.reason
