@@ -391,13 +391,14 @@ def _cross_sonic(runner: SegmentRunner, out: RamOutcome, s5: float) -> RamOutcom
     return out
 
 
-def _supersonic_core(trial, mach_2: float, iterations: int):
+def _supersonic_core(trial, mach_2: float):
     """Weakest shock train with a supersonic core that burns the fuel without choking.
 
     Trials M3 from just below M2 down to 1 + 2 ``SONIC_MARGIN`` (module docstring,
-    dual-mode scram). Returns (RamOutcome or None, iterations).
+    dual-mode scram). Returns (RamOutcome or None, number of trials).
     """
     top, bottom = mach_2 * (1.0 - 1e-3), 1.0 + 2.0 * SONIC_MARGIN
+    iterations = 0
     if top <= bottom:
         return None, iterations
     previous = None
@@ -424,10 +425,10 @@ def _supersonic_core(trial, mach_2: float, iterations: int):
     return None, iterations
 
 
-def _dual_mode(outcome: RamOutcome, state2) -> RamOutcome:
-    p_ratio = outcome.isolator.pressure_ratio
+def _dual_mode(outcome: RamOutcome) -> RamOutcome:
     outcome.reason = (f"ram mode (dual-mode, supersonic core): a shock train to M3 = "
-                      f"{outcome.mach_3:.6g} (p3/p2 = {p_ratio:.4g}) lets the core burn at "
+                      f"{outcome.mach_3:.6g} (p3/p2 = {outcome.isolator.pressure_ratio:.4g}) "
+                      f"lets the core burn at "
                       f"constant pressure; supersonic from station 3 to 5 (M5 = "
                       f"{outcome.segments[-1].solution.mach[-1]:.4g})")
     return outcome
@@ -451,9 +452,9 @@ def shoot_ram(runner: SegmentRunner, air_tp, state2, Y_air, s3: float, s5: float
         return _trial(runner, air_tp, state2, Y_air, s3, s5, M3, duct_mass_flow)
 
     # the weakest train first: a supersonic core behind a shock train (dual-mode scram)
-    dual, iterations = _supersonic_core(trial, state2.mach, 0)
+    dual, iterations = _supersonic_core(trial, state2.mach)
     if dual is not None:
-        return "ram", _dual_mode(dual, state2), iterations
+        return "ram", _dual_mode(dual), iterations
     # coarse scan from the weakest subsonic train (M3 near 1) down to the normal shock;
     # bisect on the first change of outcome
     scan = np.linspace(hi, lo, SCAN_POINTS)

@@ -112,19 +112,19 @@ def plot_mode_regions(boundaries, figsize=(7.5, 4.8)) -> Figure:
     ax.fill_between(mach, 0.0, scram_drawn, color="tab:blue", alpha=0.25, label="scram")
     ax.fill_between(mach, scram_drawn, unstart, color="tab:orange", alpha=0.12,
                     label="between the limits")
-    ram_found = none_found = False
+    ram, none = [], []  # (Mach, ER) of the unstart search's solves between the limits
     for m, b, s_lim in zip(mach, items, scram_drawn, strict=True):
-        auto = [(er, mode) for (er, mode, _), search
-                in zip(b.samples, b.sample_searches, strict=False) if search == "auto"]
-        ram = [er for er, mode in auto if mode == "ram"]
-        none = [er for er, mode in auto if mode == "none" and er >= s_lim]
-        ax.plot([m] * len(ram), ram, "o", color="tab:orange", mec="k", ms=6, zorder=3)
-        ax.plot([m] * len(none), none, "x", color="0.3", ms=6, zorder=3)
-        ram_found, none_found = ram_found or bool(ram), none_found or bool(none)
-    if ram_found:
-        ax.plot([], [], "o", color="tab:orange", mec="k", ms=6, label="ram")
-    if none_found:
-        ax.plot([], [], "x", color="0.3", ms=6, label="no steady solution (none)")
+        for (er, mode, _), search in zip(b.samples, b.sample_searches, strict=False):
+            if search == "auto" and mode == "ram":
+                ram.append((m, er))
+            elif search == "auto" and mode == "none" and er >= s_lim:
+                none.append((m, er))
+    if ram:
+        ax.plot(*zip(*ram, strict=True), "o", color="tab:orange", mec="k", ms=6, zorder=3,
+                label="ram")
+    if none:
+        ax.plot(*zip(*none, strict=True), "x", color="0.3", ms=6, zorder=3,
+                label="no steady solution (none)")
     ax.fill_between(mach, unstart, top, color="tab:red", alpha=0.25, label="unstart")
     reached = scram < top
     ax.plot(mach[reached], scram[reached], "o-", color="tab:blue",
