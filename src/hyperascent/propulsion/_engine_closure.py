@@ -125,6 +125,7 @@ cowl lip (station 1). The duct's cf is the perimeter mean
 
 from __future__ import annotations
 
+import bisect
 import math
 from functools import lru_cache
 
@@ -379,7 +380,7 @@ class DuctClosure:
         xn = self.x_nodes
         if x >= xn[-1]:
             return self.weights[-1]
-        j = int(np.clip(np.searchsorted(xn, x, side="right") - 1, 0, xn.size - 2))
+        j = self._node_interval(x)
         t = (x - xn[j]) / (xn[j + 1] - xn[j])
         return (1.0 - t) * self.weights[j] + t * self.weights[j + 1]
 
@@ -388,8 +389,13 @@ class DuctClosure:
         xn = self.x_nodes
         if x >= xn[-1] or xn.size < 2:
             return np.zeros(self.nodes.size)
-        j = int(np.clip(np.searchsorted(xn, x, side="right") - 1, 0, xn.size - 2))
+        j = self._node_interval(x)
         return (self.weights[j + 1] - self.weights[j]) / (xn[j + 1] - xn[j])
+
+    def _node_interval(self, x: float) -> int:
+        """Index j of the node interval [x_j, x_j+1) holding x [m], clamped to the table."""
+        xn = self.x_nodes
+        return min(max(bisect.bisect_right(xn, x) - 1, 0), xn.size - 2)
 
     def mixture_fraction(self, Y: np.ndarray) -> float:
         """Mean mixture fraction: the H element mass fraction, Z = sum_k Y_k n_H,k W_H/W_k [-]."""
@@ -448,7 +454,7 @@ class DuctClosure:
         if self.walls is not None and self.walls_on:
             u, p, T = float(y[0]), float(y[1]), float(y[2])
             mdot_k = y[3:3 + self.n]
-            Y = np.clip(mdot_k / mdot_k.sum(), 0.0, None)
+            Y = np.maximum(mdot_k / mdot_k.sum(), 0.0)
             self.cf = self.walls.mean_cf(self.s, u, p, T, Y)
 
     def friction(self, s: float) -> float:
@@ -461,10 +467,10 @@ class DuctClosure:
         dT_a/dh = 1/((1 - Z) dh_air/dT) on the tabulated h_air(T) (linear between
         its nodes, as :meth:`air_temperature` interpolates); zero outside it.
         """
-        self.gas.TPY = T, p, np.clip(Y, 0.0, None)
+        self.gas.TPY = T, p, np.maximum(Y, 0.0)
         h_air = (self.gas.enthalpy_mass - Z * self.h_fuel) / (1.0 - Z)
         grid = self.h_air
-        j = int(np.searchsorted(grid, h_air, side="right")) - 1
+        j = bisect.bisect_right(grid, h_air) - 1
         if j < 0 or j >= grid.size - 1:
             return float(np.interp(h_air, grid, self.T_grid)), 0.0
         slope = (self.T_grid[j + 1] - self.T_grid[j]) / (grid[j + 1] - grid[j])

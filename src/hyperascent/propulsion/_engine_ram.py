@@ -15,8 +15,8 @@ region that carries no mass at the same pressure. In the combustor:
    so the core burns at constant pressure p3 (``constant_pressure=True``: the
    core area follows from mass, momentum gives u, energy T), without wall
    friction (the walls are under separated flow), until its area reaches the
-   geometric area (reattachment, found on the dense output by linear
-   interpolation). This is our reading of the Heiser & Pratt model, which
+   geometric area (reattachment: a terminal event of the integration, located
+   on the solver's dense output). This is our reading of the Heiser & Pratt model, which
    keeps p3 acting over the whole area; it has no free coefficient.
 2. *Attached phase.* The full quasi-1-D ODEs in the geometric duct from the
    reattachment point, stopped at M = 1 - ``SONIC_MARGIN``.
@@ -58,7 +58,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import brentq
 
 from hyperascent.errors import HyperAscentError, InputError
 from hyperascent.propulsion.combustor import DuctInlet, DuctSolution, integrate_duct
@@ -84,8 +83,6 @@ M3_TOLERANCE = 1e-5
 SCAN_POINTS = 4
 #: Trial M3 of the supersonic-core scan, from M2 down to 1 (dual-mode scram).
 SUPERSONIC_SCAN_POINTS = 5
-#: Position tolerance of the reattachment point [m].
-REATTACHMENT_TOLERANCE = 1e-6
 #: Largest trial M3 [-] (subsonic, away from the isolator's M3 = 1 point).
 M3_HIGHEST = 1.0 - 2.0 * SONIC_MARGIN
 
@@ -151,7 +148,10 @@ class SegmentRunner:
 
     def run(self, inlet: DuctInlet, a: float, b: float, *, attached: bool = True,
             core_area: float | None = None, margin: float = SUPERSONIC_MARGIN) -> DuctSolution:
-        """Integrate from s = a to b [m], attached (geometric duct) or separated (constant p)."""
+        """Integrate from s = a to b [m], attached (geometric duct) or separated (constant p).
+
+        A separated run stops where its core reattaches (fills the geometric duct).
+        """
         use_friction = self.friction and attached
         kwargs = {}
         if attached:
@@ -159,6 +159,7 @@ class SegmentRunner:
             area = self.area
         else:
             area = core_area
+            kwargs = {"reattachment_area": self.area}
         self.closure.walls_on = use_friction
         sol = integrate_duct(
             inlet, area, (a, b), gas=self.mechanism, source_terms=self.closure.source,
@@ -169,11 +170,6 @@ class SegmentRunner:
         )
         self.n_rhs += sol.n_rhs
         return sol
-
-
-def _inlet_at(sol: DuctSolution, i: int) -> DuctInlet:
-    return DuctInlet(float(sol.temperature[i]), float(sol.pressure[i]), float(sol.velocity[i]),
-                     sol.mass_fractions[i])
 
 
 def _trial(runner: SegmentRunner, air_tp, state2, Y_air, s3, s5, M3, duct_mass_flow):
@@ -187,56 +183,19 @@ def _trial(runner: SegmentRunner, air_tp, state2, Y_air, s3, s5, M3, duct_mass_f
     if iso.core_area_fraction < 1.0 - 1e-9:
         sep = runner.run(inlet, s3, s5, attached=False, core_area=iso.core_area_fraction * A3)
         out.segments.append(Segment(sep, "separated", False))
-        geometric = np.array([runner.area(s)[0] for s in sep.distance])
-        gap = sep.area - geometric
-        above = np.nonzero(gap >= 0.0)[0]
-        if not sep.completed:
-            out.reason = f"separated phase: {sep.reason}"
-            out.choked = True
+        if not sep.reattached:
+            if sep.completed:
+                out.reason = "stays subsonic and separated to station 5"
+            else:
+                out.reason = f"separated phase: {sep.reason}"
+                out.choked = True
             return out
-        if len(above) == 0:
-            out.reason = "stays subsonic and separated to station 5"
-            return out
-        j = int(above[0])
-        if j == 0:
-            start = s3
-        else:
-            t = -gap[j - 1] / (gap[j] - gap[j - 1])
-            start = float(sep.distance[j - 1] + t * (sep.distance[j] - sep.distance[j - 1]))
-            # the state at the reattachment, where the core area meets the duct's, from
-            # short integrations of the separated core from the last output point (linear
-            # interpolation of the output across a burning zone would leave the
-            # composition off the manifold and the area law off the duct's)
-            a = float(sep.distance[j - 1])
-            inlet_a, core_a = _inlet_at(sep, j - 1), float(sep.area[j - 1])
-            runs = {}
-
-            def gap_at(b):
-                if b <= a:
-                    return float(gap[j - 1])  # < 0: still separated at the last point
-                runs[b] = runner.run(inlet_a, a, b, attached=False, core_area=core_a)
-                if not runs[b].completed:
-                    raise HyperAscentError(runs[b].reason)
-                return float(runs[b].area[-1]) - float(runner.area(b)[0])
-
-            end = sep
-            b_hi = float(sep.distance[j])
-            if b_hi - a > 1e-9 * max(abs(b_hi), 1.0):
-                try:
-                    start = brentq(gap_at, a, b_hi, xtol=REATTACHMENT_TOLERANCE) \
-                        if gap_at(b_hi) > 0.0 else b_hi
-                    gap_at(start)
-                except HyperAscentError as error:
-                    out.reason = f"separated phase: {error}"
-                    out.choked = True
-                    return out
-                end = runs[start]
-            k = len(end.distance) - 1 if end is not sep else j - 1
-            T, p, Y = float(end.temperature[k]), float(end.pressure[k]), end.mass_fractions[k]
-            u = float(end.mass_flow[k]) / (float(end.density[k]) * float(runner.area(start)[0]))
-            inlet = DuctInlet(T, p, u, _realisable(Y))
-            # keep only the separated part upstream of the reattachment
-            out.segments[-1] = Segment(_truncate(sep, start, j), "separated", False)
+        # the reattachment: the event state on the solver's dense output, where the core
+        # area meets the duct's (integrate_duct's reattachment_area)
+        start = float(sep.distance[-1])
+        T, p, Y = float(sep.temperature[-1]), float(sep.pressure[-1]), sep.mass_fractions[-1]
+        u = float(sep.mass_flow[-1]) / (float(sep.density[-1]) * float(runner.area(start)[0]))
+        inlet = DuctInlet(T, p, u, _realisable(Y))
     try:
         att = runner.run(inlet, start, s5, attached=True, margin=SONIC_MARGIN)
     except InputError as error:
@@ -274,18 +233,6 @@ def _realisable(Y: np.ndarray) -> np.ndarray:
         return Y
     Y = np.clip(Y, 0.0, None)
     return Y / Y.sum()
-
-
-def _truncate(sol: DuctSolution, s_end: float, j: int) -> DuctSolution:
-    """Keep the first j points of a solution (those upstream of s_end)."""
-    fields = {}
-    for name in ("distance", "area", "density", "velocity", "pressure", "temperature", "mach",
-                 "mass_fractions", "mass_flow", "total_enthalpy", "stagnation_temperature",
-                 "stagnation_pressure"):
-        fields[name] = getattr(sol, name)[:j]
-    return DuctSolution(**fields, species=sol.species, choked=False, choke_position=math.nan,
-                        completed=True, reason=f"reattached at s = {s_end:.6g} m",
-                        n_rhs=sol.n_rhs, n_jacobian=sol.n_jacobian, wall_time=sol.wall_time)
 
 
 def _conjugate(gas, area: float, mdot: float, thrust: float, h0: float, Y, T: float,

@@ -35,6 +35,7 @@ limits, choking, mass addition).
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 import time
@@ -336,6 +337,9 @@ class DuctSolution:
         counts 0 while it runs in its non-stiff mode).
     wall_time : float
         Run time of the integration [s] (post-processing excluded).
+    reattached : bool
+        True if a constant-pressure run stopped where its area grew to the
+        ``reattachment_area`` (the last point is that state).
     """
 
     distance: np.ndarray
@@ -358,6 +362,7 @@ class DuctSolution:
     n_rhs: int
     n_jacobian: int
     wall_time: float
+    reattached: bool = False
 
     def species_index(self, name: str) -> int:
         """Column of species ``name`` in :attr:`mass_fractions`."""
@@ -439,6 +444,7 @@ def integrate_duct(
     max_step: float = math.inf,
     state_observer: Callable[[float, np.ndarray], None] | None = None,
     max_rhs: int = 200_000,
+    reattachment_area: Callable | None = None,
 ) -> DuctSolution:
     """Integrate the steady quasi-1-D reacting-flow ODEs along a duct.
 
@@ -506,6 +512,11 @@ def integrate_duct(
         Budget of right-hand-side evaluations, >= 1 (a scram duct takes 5 000-9 000):
         past it the integration ends, not completed, with the reason "integration
         failed ... the step size collapsed near s = ..." instead of crawling on.
+    reattachment_area : callable, optional
+        Only with ``constant_pressure``: the geometric duct, A(s) -> (A [m^2],
+        dA/ds [m]). The run stops where the constant-pressure area grows to it
+        (a separated core reattaching: a terminal event on A - A_duct(s)
+        located on the solver's dense output), with ``reattached`` True.
 
     Returns
     -------
@@ -623,6 +634,20 @@ def integrate_duct(
 
     too_cold.terminal = too_hot.terminal = True
     events = [too_cold, too_hot] if constant_pressure else [choke, too_cold, too_hot]
+    if reattachment_area is not None:
+        if not constant_pressure:
+            raise InputError("reattachment_area", reattachment_area,
+                             "None unless constant_pressure (it stops a separated core)")
+        if not callable(reattachment_area):
+            raise InputError("reattachment_area", reattachment_area,
+                             "a callable A(s) -> (A [m^2], dA/ds [m])")
+
+        def reattachment(s, y):
+            return y[3 + n] - float(reattachment_area(s)[0])
+
+        reattachment.terminal = True
+        reattachment.direction = 1.0
+        events.append(reattachment)
 
     cuts = [s0]
     extra = list(getattr(area, "breakpoints", ())) if not constant_pressure else []
@@ -631,7 +656,7 @@ def integrate_duct(
     grid = None if s_eval is None else np.sort(require_in_range("s_eval", s_eval, s0, s1))
 
     pieces_s, pieces_y = [np.array([s0])], [y0[:, None]]
-    reason, choked, choke_at, n_jac = "", False, math.nan, 0
+    reason, choked, choke_at, n_jac, reattached = "", False, math.nan, 0, False
     y = y0
     start = time.perf_counter()
     for a, b in itertools.pairwise(cuts):
@@ -664,7 +689,10 @@ def integrate_duct(
             fired = [k for k, ev in enumerate(sol.t_events) if len(ev)]
             event = events[fired[0]]
             s_stop = float(sol.t_events[fired[0]][0])
-            if event is choke:
+            if reattachment_area is not None and event is events[-1]:
+                reattached = True
+                reason = f"reattached at s = {s_stop:.6g} m (the area grew to the duct's)"
+            elif event is choke:
                 choked, choke_at = True, s_stop
                 effective = (f", M_e = {system.effective_mach(s_stop, y):.6g}"
                              if system.manifold else "")
@@ -685,8 +713,9 @@ def integrate_duct(
         keep[0] = True
         keep[-1] |= not completed
         s_all, Y_all = s_all[keep], Y_all[:, keep]
-    return _post_process(system, thermo, s_all, Y_all, constant_pressure, choked, choke_at,
-                         completed, reason, n_jac, wall_time)
+    return dataclasses.replace(
+        _post_process(system, thermo, s_all, Y_all, constant_pressure, choked, choke_at,
+                      completed, reason, n_jac, wall_time), reattached=reattached)
 
 
 def _post_process(system, thermo, s, y, constant_pressure, choked, choke_at, completed,

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from scipy.optimize import brentq
 
 from hyperascent import Vehicle
 from hyperascent.errors import InputError
@@ -372,6 +373,52 @@ def test_duct_area_from_the_flowpath_is_height_times_width():
 
 
 # ----------------------------------------------------------------------------- inputs
+
+
+# ----------------------------------------------------------------------------- reattachment
+
+
+def _diverging(s):
+    """A duct 30 % wider than AREA at s = 0, growing by 10 % of AREA per metre."""
+    return 1.3 * AREA + 0.1 * AREA * s, 0.1 * AREA
+
+
+def test_a_heated_constant_pressure_core_stops_where_it_fills_the_duct():
+    # Constant pressure, no friction: u is constant and the area follows A = mdot/(rho u),
+    # so A/A_in = T/T_in for a calorically perfect gas; heating grows it to the duct's.
+    heat = dict(gas=PERFECT, constant_pressure=True, wall_heat_flux=-4e5, hydraulic_diameter=D_H)
+    inlet = _inlet(0.5)
+    free = integrate_duct(inlet, AREA, (0.0, 2.0), **heat)
+    assert free.completed and not free.reattached
+    stop = integrate_duct(inlet, AREA, (0.0, 2.0), reattachment_area=_diverging, **heat)
+    assert stop.reattached and not stop.completed and not stop.choked
+    s_r = stop.distance[-1]
+    assert 0.0 < s_r < 2.0
+    assert f"reattached at s = {s_r:.6g} m" in stop.reason
+    assert stop.area[-1] == pytest.approx(_diverging(s_r)[0], rel=1e-9)
+    assert stop.temperature[-1] / inlet.temperature == pytest.approx(
+        stop.area[-1] / AREA, rel=1e-9)
+    assert stop.pressure[-1] == pytest.approx(inlet.pressure, rel=1e-12)
+    assert stop.velocity[-1] == pytest.approx(inlet.velocity, rel=1e-9)
+    # closed form: with P_w = 4 A/D_h on the growing area, cp dT/ds = -q_w 4 A/(D_h mdot) and
+    # A = A_in T/T_in give A = A_in exp(k s), k = -q_w 4 A_in/(D_h mdot cp T_in)
+    mdot = inlet.pressure / (R_AIR * inlet.temperature) * inlet.velocity * AREA
+    k = 4e5 * 4.0 * AREA / (D_H * mdot * GAMMA * R_AIR / (GAMMA - 1.0) * inlet.temperature)
+    s_exact = brentq(lambda x: math.exp(k * x) - _diverging(x)[0] / AREA, 0.0, 2.0, xtol=1e-14)
+    assert s_r == pytest.approx(s_exact, rel=1e-6)
+    assert free.area[-1] / AREA == pytest.approx(math.exp(k * 2.0), rel=1e-6)
+    # a duct it never fills: the run completes
+    wide = integrate_duct(inlet, AREA, (0.0, 2.0),
+                          reattachment_area=lambda s: (10.0 * AREA, 0.0), **heat)
+    assert wide.completed and not wide.reattached
+
+
+def test_reattachment_needs_a_constant_pressure_run_and_an_area_function():
+    with pytest.raises(InputError, match="reattachment_area"):
+        integrate_duct(_inlet(2.0), AREA, (0.0, 1.0), gas=PERFECT, reattachment_area=_diverging)
+    with pytest.raises(InputError, match="reattachment_area"):
+        integrate_duct(_inlet(2.0), AREA, (0.0, 1.0), gas=PERFECT, constant_pressure=True,
+                       reattachment_area=0.02)
 
 
 def test_bad_inputs_name_the_argument():
