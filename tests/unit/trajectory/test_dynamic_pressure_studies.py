@@ -1,9 +1,9 @@
-"""Scram ascents at three dynamic pressures on a real MAX-1A map (examples/data, docs/studies.md).
+"""Scram ascents at four dynamic pressures on a real MAX-1A map (examples/data, docs/studies.md).
 
 The paper's Table 2 compares constant-q scram ascents at q = 50-125 kPa and
 finds the fuel falling as q rises; its §IV.D says free altitude is never worse
-than a constant q. This map (q = 75, 100, 125 kPa, Mach 7-10) lets us check
-both on the range this vehicle can fly, with the numbers docs/studies.md
+than a constant q. This map (q = 50, 75, 100, 125 kPa, Mach 7-10) lets us
+check both on the range this vehicle can fly, with the numbers docs/studies.md
 quotes (21 nodes evenly spaced in Mach number).
 """
 
@@ -20,7 +20,7 @@ from hyperascent.maps import load_map
 from hyperascent.trajectory.optimize import optimize_ascent
 from hyperascent.trajectory.surrogate import Surrogate
 
-MAP = Path(__file__).resolve().parents[3] / "examples" / "data" / "max1a_q75-125_scram_120.nc"
+MAP = Path(__file__).resolve().parents[3] / "examples" / "data" / "max1a_q50-125_scram_160.nc"
 NODES = 21
 
 
@@ -33,12 +33,12 @@ def run(surrogate, q, fuel, method):
     return optimize_ascent(surrogate, 7.0, 10.0, q, fuel, method, nodes=NODES, spacing="mach")
 
 
-def test_the_map_is_three_dynamic_pressures_of_the_current_preset():
+def test_the_map_is_four_dynamic_pressures_of_the_current_preset():
     ds = load_map(MAP)
     assert ds.attrs["vehicle_file_hash"] == ha.Vehicle.from_preset("max1a").file_hash
-    assert list(ds["dynamic_pressure"].values) == [75e3, 100e3, 125e3]
+    assert list(ds["dynamic_pressure"].values) == [50e3, 75e3, 100e3, 125e3]
     assert ds.sizes["mach"] == 5 and ds.sizes["acceleration"] == 4
-    assert int(ds["converged"].sum()) == 76
+    assert int(ds["converged"].sum()) == 79
 
 
 def test_fuel_falls_as_the_dynamic_pressure_rises(surrogate):
@@ -62,12 +62,42 @@ def test_with_half_tanks_the_vehicle_cannot_accelerate_at_75_kpa(surrogate):
         run(surrogate, 75e3, 0.5, "direct")
 
 
+def test_at_50_kpa_the_vehicle_cannot_hold_one_m_s2_even_with_empty_tanks(surrogate):
+    """The paper's rule for its 50 kPa column (the highest tank fraction that keeps 1 m/s^2)
+    gives no trajectory here: the scram combustor chokes first (docs/studies.md)."""
+    line = load_map(MAP).sel(dynamic_pressure=50e3)
+    empty, half = line.sel(fuel_fraction=0.0), line.sel(fuel_fraction=0.5)
+    assert not bool(half["converged"].any())
+    assert not bool(empty["converged"].sel(acceleration=[1.0, 2.0, 3.0]).any())
+    # it holds speed (a = 0) to Mach 8.5 only; each a = 1 stops where scram mode chokes
+    holds = empty["converged"].sel(acceleration=0.0).values
+    assert list(holds) == [True, True, True, False, False]
+    for mach in (7.0, 7.75, 8.5):
+        assert "thermally choked" in str(empty["reason"].sel(mach=mach, acceleration=1.0).values)
+    with pytest.raises(InputError, match="dynamic_pressure"):
+        run(surrogate, 50e3, 0.3, "direct")
+
+
+def test_free_altitude_in_the_paper_corridor_rides_its_100_kpa_bound(surrogate):
+    """q within 50-100 kPa (paper §IV.D): 5265.6 and 6851.8 kg, just below 100 kPa's."""
+    for fuel, kg in ((0.3, 5265.6), (0.5, 6851.8)):
+        constant = run(surrogate, 100e3, fuel, "direct").fuel_used
+        free = optimize_ascent(surrogate, 7.0, 10.0, "free", fuel, "direct", nodes=NODES,
+                               spacing="mach", dynamic_pressure_bounds=(50e3, 100e3))
+        assert free.fuel_used == pytest.approx(kg, abs=0.5)
+        assert free.fuel_used < constant < 1.001 * free.fuel_used
+        q = np.asarray(free.dynamic_pressure)
+        assert np.all((q >= 50e3 - 1e-6) & (q <= 100e3 + 1e-6))
+        assert 90e3 < q[0] < 100e3  # starts a little higher, then the highest q allowed
+        np.testing.assert_allclose(q[1:], 100e3, rtol=1e-6)
+
+
 def test_free_altitude_beats_every_constant_dynamic_pressure(surrogate):
-    """50 % tanks: 5959.8 kg free against 6854.9 (100 kPa) and 5990.8 kg (125 kPa)."""
+    """50 % tanks: 5959.6 kg free against 6854.9 (100 kPa) and 5990.8 kg (125 kPa)."""
     constant = [run(surrogate, q, 0.5, "direct").fuel_used for q in (100e3, 125e3)]
     free = optimize_ascent(surrogate, 7.0, 10.0, "free", 0.5, "direct", nodes=NODES,
                            spacing="mach", dynamic_pressure_bounds=(75e3, 125e3))
-    assert free.fuel_used == pytest.approx(5959.8, abs=0.5)
+    assert free.fuel_used == pytest.approx(5959.6, abs=0.5)
     assert free.fuel_used < min(constant)
     q = np.asarray(free.dynamic_pressure)
     assert np.all((q >= 75e3 - 1e-6) & (q <= 125e3 + 1e-6))
