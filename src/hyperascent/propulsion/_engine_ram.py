@@ -46,6 +46,15 @@ own thermodynamics, so the step is symmetric about M_e = 1) and integrated
 supersonically to station 5. If even M3 = M3,ns chokes, the required pressure rise exceeds a
 normal shock's: incipient unstart.
 
+*Across M3 = 1.* The family of trains is continuous through a sonic core (the
+isolator analysis has no singularity there; only the attached ODEs do). If every
+subsonic M3 stays subsonic but a supersonic core tried turned subsonic while it
+burnt at constant pressure and then choked, the boundary lies between the two
+and is bisected the same way: a core that leaves the isolator supersonic and
+passes M = 1 smoothly downstream. If the trains on the two sides of the
+boundary both fail (a choke from the supersonic side, or a restart that chokes
+again), there is no steady solution ("none").
+
 Limitation: the separated core keeps its pressure and area until it fills the
 duct, also in a diverging section upstream of the injectors, where a real core
 would re-expand; with the injectors in the constant-area section (the presets)
@@ -83,6 +92,9 @@ M3_TOLERANCE = 1e-5
 SCAN_POINTS = 4
 #: Trial M3 of the supersonic-core scan, from M2 down to 1 (dual-mode scram).
 SUPERSONIC_SCAN_POINTS = 5
+#: Narrowest window of supersonic cores looked for between a choking and a subsonic
+#: trial [-] (in M3; the solution inside a window found is then bisected to M3_TOLERANCE).
+WINDOW_TOLERANCE = 1e-3
 #: Largest trial M3 [-] (subsonic, away from the isolator's M3 = 1 point).
 M3_HIGHEST = 1.0 - 2.0 * SONIC_MARGIN
 
@@ -108,6 +120,7 @@ class RamOutcome:
     sonic_s: float = math.nan
     slopes: tuple = (math.nan, math.nan)
     supersonic: bool = False  # reached station 5 supersonic without choking
+    subsonic_choke: bool = False  # choked while subsonic (a sonic passage's "M3 too high")
 
 
 class SegmentRunner:
@@ -209,6 +222,7 @@ def _trial(runner: SegmentRunner, air_tp, state2, Y_air, s3, s5, M3, duct_mass_f
     out.segments.append(Segment(att, "attached", runner.friction))
     if att.choked:
         out.choked = True
+        out.subsonic_choke = bool(att.mach[-1] < 1.0)
         out.sonic_s = att.choke_position
         out.reason = f"reaches M = 1 - {SONIC_MARGIN:g} at s = {att.choke_position:.4g} m"
     elif att.completed:
@@ -342,34 +356,56 @@ def _supersonic_core(trial, mach_2: float):
     """Weakest shock train with a supersonic core that burns the fuel without choking.
 
     Trials M3 from just below M2 down to 1 + 2 ``SONIC_MARGIN`` (module docstring,
-    dual-mode scram). Returns (RamOutcome or None, number of trials).
+    dual-mode scram). As the train strengthens (M3 falls) a trial chokes, then
+    reaches station 5 supersonic, then stays subsonic: the supersonic cores form a
+    window of M3. A scan step that goes straight from a choking trial to a subsonic
+    one may have stepped over the window, so that bracket is bisected until a
+    trial lands in it or the bracket is narrower than ``WINDOW_TOLERANCE`` (no window).
+    Returns (RamOutcome or None, the trials run).
     """
     top, bottom = mach_2 * (1.0 - 1e-3), 1.0 + 2.0 * SONIC_MARGIN
-    iterations = 0
+    tried = []
     if top <= bottom:
-        return None, iterations
+        return None, tried
+
+    def run(M3):
+        tried.append(trial(float(M3)))
+        return tried[-1]
+
+    def weakest(high, low):
+        """Largest supersonic M3 between a choking trial (high) and a supersonic one (low)."""
+        while abs(high.mach_3 - low.mach_3) > M3_TOLERANCE:
+            mid = run(0.5 * (high.mach_3 + low.mach_3))
+            if mid.supersonic:
+                low = mid
+            elif mid.choked:
+                high = mid
+            else:
+                break
+        return low
+
     previous = None
     for M3 in np.linspace(top, bottom, SUPERSONIC_SCAN_POINTS):
-        out = trial(float(M3))
-        iterations += 1
+        out = run(M3)
         if out.supersonic:
             if previous is None:
-                return out, iterations  # the weakest train tried already burns it
-            high, low = previous, out  # choked above, supersonic to 5 below
-            while abs(high.mach_3 - low.mach_3) > M3_TOLERANCE:
-                mid = trial(0.5 * (high.mach_3 + low.mach_3))
-                iterations += 1
+                return out, tried  # the weakest train tried already burns it
+            return weakest(previous, out), tried
+        if not out.choked:
+            if previous is None:
+                return None, tried  # subsonic to 5: the subsonic shooting decides
+            high, low = previous, out  # choked above, subsonic below: a window between?
+            while abs(high.mach_3 - low.mach_3) > WINDOW_TOLERANCE:
+                mid = run(0.5 * (high.mach_3 + low.mach_3))
                 if mid.supersonic:
-                    low = mid
-                elif mid.choked:
+                    return weakest(high, mid), tried
+                if mid.choked:
                     high = mid
                 else:
-                    break
-            return low, iterations
-        if not out.choked:
-            return None, iterations  # subsonic to 5: the subsonic shooting decides
+                    low = mid
+            return None, tried
         previous = out
-    return None, iterations
+    return None, tried
 
 
 def _dual_mode(outcome: RamOutcome) -> RamOutcome:
@@ -399,7 +435,8 @@ def shoot_ram(runner: SegmentRunner, air_tp, state2, Y_air, s3: float, s5: float
         return _trial(runner, air_tp, state2, Y_air, s3, s5, M3, duct_mass_flow)
 
     # the weakest train first: a supersonic core behind a shock train (dual-mode scram)
-    dual, iterations = _supersonic_core(trial, state2.mach)
+    dual, tried = _supersonic_core(trial, state2.mach)
+    iterations = len(tried)
     if dual is not None:
         return "ram", _dual_mode(dual), iterations
     # coarse scan from the weakest subsonic train (M3 near 1) down to the normal shock;
@@ -418,18 +455,32 @@ def shoot_ram(runner: SegmentRunner, air_tp, state2, Y_air, s3: float, s5: float
                            f"M2 = {state2.mach:.4g} (M3 = {limit.mach_3:.5g}, p3/p2 = "
                            f"{limit.pressure_ratio:.4g}) chokes: {last.reason}")
             return "unstart", last, iterations
+        # every subsonic M3 stays subsonic: the passage may need a train whose core leaves
+        # the isolator supersonic and turns subsonic while it burns at constant pressure
+        # (module docstring); bracket it with the lowest such core that then chokes
         first = outcomes[0]
-        first.reason = f"no sonic passage for any M3 in [{lo:.4g}, {hi:.3g}]: {first.reason}"
-        return "infeasible", first, iterations
-    a, b = outcomes[-2], outcomes[-1]
+        chokes = [o for o in tried if o.subsonic_choke and o.mach_3 > first.mach_3]
+        if not chokes:
+            first.reason = (f"no sonic passage for any M3 in [{lo:.4g}, {hi:.3g}]: "
+                            f"{first.reason}")
+            return "infeasible", first, iterations
+        a, b = min(chokes, key=lambda o: o.mach_3), first
+    else:
+        a, b = outcomes[-2], outcomes[-1]
     high, low = (a, b) if a.choked else (b, a)
     while abs(high.mach_3 - low.mach_3) > M3_TOLERANCE:
         out = trial(0.5 * (high.mach_3 + low.mach_3))
         iterations += 1
+        if out.supersonic:  # a supersonic core the scan stepped over burns the fuel
+            return "ram", _dual_mode(out), iterations
         if out.choked:
             high = out
         else:
             low = out
+    if not high.subsonic_choke:
+        high.reason = (f"no sonic passage: the trains on either side of M3 = "
+                       f"{high.mach_3:.6g} choke supersonic or stay subsonic: {high.reason}")
+        return "infeasible", high, iterations
     high = _cross_sonic(runner, high, s5)
     ok = high.segments[-1].solution.completed
     return ("ram" if ok else "infeasible"), high, iterations

@@ -221,9 +221,27 @@ def test_scram_limit_moves_continuously_with_mach_2(flowpath, table):
 @pytest.mark.slow
 def test_a_core_filling_the_duct_at_sonic_speed_is_a_choke_not_an_error(table):
     """Mach 5.5, ER 1.3 on the ram-capable layout: a supersonic-core trial fills the duct at
-    M = 1.006, where the attached ODEs cannot start; it counts as a choke, and the solve
-    ends with the subsonic shooting's own answer (no sonic passage) instead of the
-    inlet-Mach error it gave before."""
+    M = 1.006, where the attached ODEs cannot start; it counts as a choke, not the
+    inlet-Mach error it gave before. Every subsonic M3 stays subsonic, so the passage is
+    sought across M3 = 1 (a core that turns subsonic while burning, then chokes): the
+    boundary is at M3 1.27, and its supersonic restart chokes again, so no steady solution."""
     _, _, result = solve_ram_layout(table, 5.5, 1.3)
-    assert result.mode == "none" and "no sonic passage" in result.reason
+    assert result.mode == "none" and not result.feasible
     assert "inlet.velocity" not in result.reason
+    assert "supersonic branch after the sonic point" in result.reason
+    assert 1.0 < result.mach_3 < 1.4
+
+
+@pytest.mark.slow
+def test_the_supersonic_core_window_the_coarse_scan_steps_over_is_found(table):
+    """Mach 5.5, ER 0.9 on the ram-capable layout: the five-point scan goes from a choking
+    core (M3 2.26) straight to one that turns subsonic and never reattaches (M3 1.64).
+    Between them cores reach station 5 supersonic (measured: M3 2.067, p3/p2 4.55,
+    eta_c 0.897); before the window search this point had no solution ("none")."""
+    flowpath, _, result = solve_ram_layout(table, 5.5, 0.9)
+    assert result.mode == "ram" and result.feasible and "supersonic core" in result.reason
+    assert 1.64 < result.mach_3 < 2.26
+    assert 0.85 < result.combustion_efficiency <= 1.0
+    prof = result.profiles
+    assert np.all(prof.mach[prof.x_b <= flowpath.stations[3]] > 1.0)
+    assert result.shock_train_fits
