@@ -28,6 +28,21 @@ non-negative, sum to 1 and keep the mean Z). Three closures share this form:
 - ``"mean"``: a delta PDF at the section mean (perfectly mixed section), for
   comparison: it shows how much the unmixedness matters.
 
+No unmixing. Downstream of the injectors Z is a conserved scalar carried by
+the flow and diffused by it, so its section variance cannot grow with x
+(the segregation d/dx ∫ (Z - Z_mean)^2 dA <= 0 once all the fuel is in and no
+fuel crosses the walls). The trajectory law applied up to the far wall, where
+the image plume concentrates the fuel again, can make the modelled variance
+rise (the mass reading of the Michigan case, docs/validation.md). The weights
+are therefore built along x with the variance held at its running minimum:
+where the field's variance V(x) exceeds the least V of the nodes upstream, the
+field's deviations from the mean are scaled by sqrt(V_min/V(x)) (the mean, and
+so the fuel, unchanged); the beta closure caps its variance the same way. The
+field model conserves the fuel at every x (its section mean is constant), and
+the constraint applies from the end of the fuel addition (the injection length:
+within a port diameter of it the modelled variance first rises as the jet's
+potential core spreads). No coefficient enters.
+
 Ignition. The table's rate is zero at c = 0 (no radicals: its induction
 chemistry is not resolved by c), and seeding c would skip the induction
 period altogether, which decides whether a scram combustor burns at all at
@@ -152,6 +167,7 @@ __all__ = [
     "CLOSURES",
     "DuctClosure",
     "mixing_weights",
+    "mixing_weights_along",
     "stoichiometric_fuel_air_ratio",
 ]
 
@@ -177,7 +193,7 @@ def stoichiometric_fuel_air_ratio(mechanism: str = DEFAULT_MECHANISM) -> float:
 
 
 def mixing_weights(jic, nodes: np.ndarray, x: float, closure: str, *, ny: int = 160,
-                   nz: int = 64) -> np.ndarray:
+                   nz: int = 64, variance_cap: float = math.inf) -> np.ndarray:
     """Node weights w_i(x) of the section mean over the jet-in-crossflow Z field.
 
     Parameters
@@ -192,25 +208,60 @@ def mixing_weights(jic, nodes: np.ndarray, x: float, closure: str, *, ny: int = 
         Module docstring.
     ny, nz : int, optional
         Midpoint-rule cells across the height and across one jet cell.
+    variance_cap : float, optional
+        Largest section variance of Z [-] (module docstring, "No unmixing"); the
+        field's deviations from its mean are scaled down to it.
 
     Returns
     -------
     numpy.ndarray
         (n_nodes,) weights, non-negative, sum 1.
     """
+    return _weights_and_variance(jic, nodes, x, closure, ny, nz, variance_cap)[0]
+
+
+def mixing_weights_along(jic, nodes: np.ndarray, x: np.ndarray, closure: str,
+                         start: float = 0.0) -> np.ndarray:
+    """Weights w_i at ascending distances x [m] with the section variance never rising.
+
+    Module docstring, "No unmixing": from the first node at x >= ``start`` [m]
+    (where all the fuel has entered: the injection length) each node's variance
+    is capped at the least variance of the nodes from there to it.
+
+    Returns
+    -------
+    numpy.ndarray
+        (len(x), n_nodes) weights.
+    """
+    least, rows = math.inf, []
+    for xi in np.asarray(x, dtype=float):
+        w, variance = _weights_and_variance(jic, nodes, float(xi), closure, 160, 64, least)
+        if xi >= start:
+            least = min(least, variance)
+        rows.append(w)
+    return np.array(rows)
+
+
+def _weights_and_variance(jic, nodes, x, closure, ny, nz, variance_cap):
+    """(weights, the section variance of Z before the cap [-]) at x [m]."""
     if closure == "field":
         y = (np.arange(ny) + 0.5) * (jic.height / ny)
         s = jic.jet_spacing
         z = jic.jet_positions[0] - 0.5 * s + (np.arange(nz) + 0.5) * (s / nz)
         field = jic.mixture_fraction(x, y[:, None], z[None, :]).ravel()
+        mean = float(field.mean())
+        variance = float(np.mean((field - mean) ** 2))
+        if variance > variance_cap:
+            field = mean + math.sqrt(variance_cap / variance) * (field - mean)
         i = np.clip(np.searchsorted(nodes, field, side="right") - 1, 0, nodes.size - 2)
         t = np.clip((field - nodes[i]) / (nodes[i + 1] - nodes[i]), 0.0, 1.0)
         w = np.bincount(i, 1.0 - t, nodes.size) + np.bincount(i + 1, t, nodes.size)
-        return w / w.sum()
+        return w / w.sum(), variance
     stats = jic.cross_section_statistics(x)
-    variance = 0.0 if closure == "mean" else min(stats.variance,
-                                                 stats.mean * (1.0 - stats.mean))
-    return np.asarray(beta_pdf_weights(nodes, stats.mean, variance), dtype=float)
+    variance = float(stats.variance)
+    capped = 0.0 if closure == "mean" else min(variance, variance_cap,
+                                               stats.mean * (1.0 - stats.mean))
+    return np.asarray(beta_pdf_weights(nodes, stats.mean, capped), dtype=float), variance
 
 
 class DuctClosure:
@@ -303,7 +354,8 @@ class DuctClosure:
         self.seed = float(progress_seed)
         x = np.concatenate([[0.0], np.geomspace(1e-3 * jic.diameter, max(length, 1e-6), 48)])
         self.x_nodes = x
-        self.weights = np.array([mixing_weights(jic, self.nodes, xi, closure) for xi in x])
+        self.weights = mixing_weights_along(jic, self.nodes, x, closure,
+                                            start=self.injection_length)
 
     def clear_mixing(self) -> None:
         """No fuel: the source is zero everywhere."""

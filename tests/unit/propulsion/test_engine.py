@@ -14,6 +14,7 @@ from hyperascent.errors import InputError
 from hyperascent.gas.thermo import ThermallyPerfectGas
 from hyperascent.propulsion._engine_closure import (
     mixing_weights,
+    mixing_weights_along,
     stoichiometric_fuel_air_ratio,
 )
 from hyperascent.propulsion.engine import EngineResult, isolator_air_mass_flow, solve_engine
@@ -159,6 +160,38 @@ def test_mixing_weights_conserve_the_mean(flowpath, table):
             assert w.sum() == pytest.approx(1.0)
             assert np.all(w >= 0.0)
             assert float(w @ nodes) == pytest.approx(stats.mean, rel=2e-2)
+
+
+def _weighted_variance(w, nodes):
+    mean = float(w @ nodes)
+    return float(w @ (nodes - mean) ** 2), mean
+
+
+@pytest.mark.parametrize("closure", ["field", "beta"])
+def test_the_mixing_weights_never_unmix(table, closure):
+    """The Michigan duct with the mass reading of the decay law: the modelled field's
+    variance rises by 12 % from 60 to 90 mm where the plume reaches the far wall; the weights
+    built along x keep it non-increasing and keep the mean (the fuel)."""
+    jic = JetInCrossflow(diameter=2.49e-3, n_jets=1, width=38.1e-3, height=25.4e-3,
+                         jet_density=0.504, jet_velocity=1198.0, crossflow_density=0.62,
+                         crossflow_velocity=487.0, centreline_basis="mass")
+    nodes = np.asarray(table.mixture_fraction)
+    x = np.concatenate([[0.0], np.geomspace(1e-3, 0.04, 12), np.linspace(0.05, 0.4, 36)])
+    raw = np.array([mixing_weights(jic, nodes, xi, closure) for xi in x])
+    along = mixing_weights_along(jic, nodes, x, closure)
+    raw_var = np.array([_weighted_variance(w, nodes)[0] for w in raw])
+    var, mean = np.array([_weighted_variance(w, nodes) for w in along]).T
+    # the defect is there to fix: +10 % from 50 to 90 mm
+    assert np.max(raw_var / np.minimum.accumulate(raw_var)) > 1.05
+    # the cap is on the field's variance; the weights' variance adds the node spacing's
+    # (hat functions on the table's 20 nodes), which moves it by up to 0.2 %
+    assert np.all(np.diff(var) <= 5e-3 * var[:-1])
+    np.testing.assert_allclose(mean, [float(w @ nodes) for w in raw], rtol=1e-9, atol=1e-15)
+    np.testing.assert_allclose(along.sum(axis=1), 1.0, rtol=1e-12)
+    assert np.all(along >= 0.0)
+    # where the field does not unmix the weights are the field's own
+    keep = np.concatenate([[True], 0.99 * np.minimum.accumulate(raw_var)[:-1] > raw_var[1:]])
+    np.testing.assert_allclose(along[keep], raw[keep], rtol=1e-12, atol=1e-15)
 
 
 @pytest.mark.parametrize(

@@ -143,12 +143,14 @@ def test_lift_off_is_the_induction_length_of_the_most_reactive_mixture(mole):
     assert mole.ignition_distance > CASE_2["diameter"]  # lifted, not anchored
 
 
-def test_no_heat_release_before_ignition_and_a_monotone_burn(mole, anchored):
-    for result in (mole, anchored):
+def test_no_heat_release_before_ignition_and_a_monotone_burn(mole, mass, anchored):
+    for result in (mole, mass, anchored):
         before = result.distance < result.ignition_distance
         assert np.all(np.abs(result.heat_release_fraction[before]) < 1e-9)
         assert np.all(result.heat_release_fraction <= 1.0)
-        # the fast-mixing (mole) reading mixes monotonically: the burn never goes back
+        # the section variance of Z never rises (no unmixing), so the burn never goes back;
+        # before that constraint the mass reading's eta_m fell from 0.684 to 0.659 between
+        # 50 and 90 mm, where its plume reaches the far wall
         assert np.all(np.diff(result.combustion_efficiency) > -1e-4)
     assert anchored.ignition_distance == pytest.approx(CASE_2["diameter"], rel=1e-12)
     # the lifted flame trails the anchored one
