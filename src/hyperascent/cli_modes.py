@@ -153,7 +153,7 @@ def add_modes_parser(subparsers, parser_class=None) -> argparse.ArgumentParser:
             "and bisect on the engine model's mode: the largest ER with a scram solution "
             "(thermal choking above) and the smallest ER that unstarts (between them: ram "
             "mode, or no steady solution, 'none'; each solve is in the JSON samples). "
-            "Scram solves take about 1 s, ram solves 5-60 s. --mach: START:STOP:NUM, a "
+            "Scram solves take about 1 s, ram solves 3-35 s. --mach: START:STOP:NUM, a "
             "number, or a comma list."
         ),
     )
