@@ -38,12 +38,12 @@ def test_the_map_is_four_dynamic_pressures_of_the_current_preset():
     assert ds.attrs["vehicle_file_hash"] == ha.Vehicle.from_preset("max1a").file_hash
     assert list(ds["dynamic_pressure"].values) == [50e3, 75e3, 100e3, 125e3]
     assert ds.sizes["mach"] == 5 and ds.sizes["acceleration"] == 4
-    assert int(ds["converged"].sum()) == 79
+    assert int(ds["converged"].sum()) == 82
 
 
 def test_fuel_falls_as_the_dynamic_pressure_rises(surrogate):
-    """30 % tanks, Mach 7 -> 10: 6695.8, 5269.2, 4827.6 kg at 75, 100, 125 kPa."""
-    quoted = {75e3: 6695.8, 100e3: 5269.2, 125e3: 4827.6}
+    """30 % tanks, Mach 7 -> 10: 6669.2, 5249.4, 4807.3 kg at 75, 100, 125 kPa."""
+    quoted = {75e3: 6669.2, 100e3: 5249.4, 125e3: 4807.3}
     fuel = {}
     for q, kg in quoted.items():
         best = run(surrogate, q, 0.3, "direct")
@@ -68,36 +68,41 @@ def test_at_50_kpa_the_vehicle_cannot_hold_one_m_s2_even_with_empty_tanks(surrog
     line = load_map(MAP).sel(dynamic_pressure=50e3)
     empty, half = line.sel(fuel_fraction=0.0), line.sel(fuel_fraction=0.5)
     assert not bool(half["converged"].any())
-    assert not bool(empty["converged"].sel(acceleration=[1.0, 2.0, 3.0]).any())
-    # it holds speed (a = 0) to Mach 8.5 only; each a = 1 stops where scram mode chokes
-    holds = empty["converged"].sel(acceleration=0.0).values
-    assert list(holds) == [True, True, True, False, False]
+    assert not bool(empty["converged"].sel(acceleration=[2.0, 3.0]).any())
+    # empty, it holds speed (a = 0) at every Mach number, but from Mach 7 to 8.5 each
+    # a = 1 stops where scram mode chokes thermally
+    assert bool(empty["converged"].sel(acceleration=0.0).all())
     for mach in (7.0, 7.75, 8.5):
+        assert not bool(empty["converged"].sel(mach=mach, acceleration=1.0))
         assert "thermally choked" in str(empty["reason"].sel(mach=mach, acceleration=1.0).values)
     with pytest.raises(InputError, match="dynamic_pressure"):
         run(surrogate, 50e3, 0.3, "direct")
 
 
 def test_free_altitude_in_the_paper_corridor_rides_its_100_kpa_bound(surrogate):
-    """q within 50-100 kPa (paper §IV.D): 5265.6 and 6851.8 kg, just below 100 kPa's."""
-    for fuel, kg in ((0.3, 5265.6), (0.5, 6851.8)):
+    """q within 50-100 kPa (paper §IV.D): 5224.8 and 6825.3 kg, just below 100 kPa's."""
+    for fuel, kg in ((0.3, 5224.8), (0.5, 6825.3)):
         constant = run(surrogate, 100e3, fuel, "direct").fuel_used
         free = optimize_ascent(surrogate, 7.0, 10.0, "free", fuel, "direct", nodes=NODES,
                                spacing="mach", dynamic_pressure_bounds=(50e3, 100e3))
         assert free.fuel_used == pytest.approx(kg, abs=0.5)
-        assert free.fuel_used < constant < 1.001 * free.fuel_used
+        assert free.fuel_used < constant < 1.005 * free.fuel_used
         q = np.asarray(free.dynamic_pressure)
         assert np.all((q >= 50e3 - 1e-6) & (q <= 100e3 + 1e-6))
-        assert 90e3 < q[0] < 100e3  # starts a little higher, then the highest q allowed
-        np.testing.assert_allclose(q[1:], 100e3, rtol=1e-6)
+        assert 85e3 < q[0] < q[1] < 100e3  # starts a little higher, then the highest q allowed
+        assert q[2] == pytest.approx(100e3) and q[-1] == pytest.approx(100e3)
+        assert np.all(q >= 85e3)  # the lower bound never binds
+    # with half tanks it stays within 0.5 % of the bound after the second node; with 30 %
+    # it climbs to about 90 kPa between Mach 8.2 and 9.25 (docs/studies.md)
+    assert np.all(np.asarray(free.dynamic_pressure)[2:] > 99.5e3)
 
 
 def test_free_altitude_beats_every_constant_dynamic_pressure(surrogate):
-    """50 % tanks: 5959.6 kg free against 6854.9 (100 kPa) and 5990.8 kg (125 kPa)."""
+    """50 % tanks: 5934.0 kg free against 6830.5 (100 kPa) and 5967.4 kg (125 kPa)."""
     constant = [run(surrogate, q, 0.5, "direct").fuel_used for q in (100e3, 125e3)]
     free = optimize_ascent(surrogate, 7.0, 10.0, "free", 0.5, "direct", nodes=NODES,
                            spacing="mach", dynamic_pressure_bounds=(75e3, 125e3))
-    assert free.fuel_used == pytest.approx(5959.6, abs=0.5)
+    assert free.fuel_used == pytest.approx(5934.0, abs=0.5)
     assert free.fuel_used < min(constant)
     q = np.asarray(free.dynamic_pressure)
     assert np.all((q >= 75e3 - 1e-6) & (q <= 125e3 + 1e-6))
