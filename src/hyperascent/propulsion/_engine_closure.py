@@ -192,8 +192,13 @@ def stoichiometric_fuel_air_ratio(mechanism: str = DEFAULT_MECHANISM) -> float:
     return z_st / (1.0 - z_st)
 
 
-def mixing_weights(jic, nodes: np.ndarray, x: float, closure: str, *, ny: int = 160,
-                   nz: int = 64, variance_cap: float = math.inf) -> np.ndarray:
+#: Midpoint-rule cells of the section field: across the height, and across one jet cell.
+SECTION_CELLS = (160, 64)
+
+
+def mixing_weights(jic, nodes: np.ndarray, x: float, closure: str, *,
+                   ny: int = SECTION_CELLS[0], nz: int = SECTION_CELLS[1],
+                   variance_cap: float = math.inf) -> np.ndarray:
     """Node weights w_i(x) of the section mean over the jet-in-crossflow Z field.
 
     Parameters
@@ -235,7 +240,8 @@ def mixing_weights_along(jic, nodes: np.ndarray, x: np.ndarray, closure: str,
     """
     least, rows = math.inf, []
     for xi in np.asarray(x, dtype=float):
-        w, variance = _weights_and_variance(jic, nodes, float(xi), closure, 160, 64, least)
+        w, variance = _weights_and_variance(jic, nodes, float(xi), closure, *SECTION_CELLS,
+                                            least)
         if xi >= start:
             least = min(least, variance)
         rows.append(w)

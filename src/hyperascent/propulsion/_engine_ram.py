@@ -27,9 +27,12 @@ A supersonic core burns at constant pressure while separated, then runs
 attached; if it reaches station 5 supersonic without choking, bisection finds
 the largest such M3 next to a choking one (the weakest train that burns the
 fuel: the isolator rises only as far as the combustor needs), and that is the
-solution (mode "ram": isolator and combustor coupled, paper §II.B). If the
-weakest train tried chokes all the way down, or a trial ends subsonic, the
-subsonic shooting below decides.
+solution (mode "ram": isolator and combustor coupled, paper §II.B). As M3 falls
+the trials go from choking, through reaching station 5 supersonic (a window of
+M3), to ending subsonic; a scan step from a choking trial straight to a
+subsonic one is bisected (to ``WINDOW_TOLERANCE``) in case it stepped over the
+window. If no trial reaches station 5 supersonic, the subsonic shooting below
+decides.
 
 A wrong subsonic M3 either reaches station 5 still subsonic (M3 too low: too much
 pressure rise) or runs into the singularity at M = 1 (M3 too high, dM/dx > 0

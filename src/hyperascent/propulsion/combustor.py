@@ -35,7 +35,6 @@ limits, choking, mass addition).
 
 from __future__ import annotations
 
-import dataclasses
 import itertools
 import math
 import time
@@ -634,6 +633,7 @@ def integrate_duct(
 
     too_cold.terminal = too_hot.terminal = True
     events = [too_cold, too_hot] if constant_pressure else [choke, too_cold, too_hot]
+    reattachment = None
     if reattachment_area is not None:
         if not constant_pressure:
             raise InputError("reattachment_area", reattachment_area,
@@ -689,7 +689,7 @@ def integrate_duct(
             fired = [k for k, ev in enumerate(sol.t_events) if len(ev)]
             event = events[fired[0]]
             s_stop = float(sol.t_events[fired[0]][0])
-            if reattachment_area is not None and event is events[-1]:
+            if event is reattachment:
                 reattached = True
                 reason = f"reattached at s = {s_stop:.6g} m (the area grew to the duct's)"
             elif event is choke:
@@ -713,13 +713,12 @@ def integrate_duct(
         keep[0] = True
         keep[-1] |= not completed
         s_all, Y_all = s_all[keep], Y_all[:, keep]
-    return dataclasses.replace(
-        _post_process(system, thermo, s_all, Y_all, constant_pressure, choked, choke_at,
-                      completed, reason, n_jac, wall_time), reattached=reattached)
+    return _post_process(system, thermo, s_all, Y_all, constant_pressure, choked, choke_at,
+                         completed, reason, n_jac, wall_time, reattached)
 
 
 def _post_process(system, thermo, s, y, constant_pressure, choked, choke_at, completed,
-                  reason, n_jac, wall_time) -> DuctSolution:
+                  reason, n_jac, wall_time, reattached=False) -> DuctSolution:
     n = thermo.n
     u, p, T = y[0], y[1], y[2]
     mdot_k = y[3:3 + n].T
@@ -740,5 +739,5 @@ def _post_process(system, thermo, s, y, constant_pressure, choked, choke_at, com
         species=thermo.species, mass_flow=mdot, total_enthalpy=h0,
         stagnation_temperature=T0, stagnation_pressure=p0, choked=choked,
         choke_position=choke_at, completed=completed, reason=reason,
-        n_rhs=system.n_rhs, n_jacobian=n_jac, wall_time=wall_time,
+        n_rhs=system.n_rhs, n_jacobian=n_jac, wall_time=wall_time, reattached=reattached,
     )
