@@ -2,10 +2,9 @@
 
 MAX-1A at Mach 8, q = 100 kPa, alpha = 2 deg, ER = 0.5 (scram mode), with the
 force model's default settings (:class:`hyperascent.flight.forces.ForceSettings`),
-and one ram-mode solve with a sonic passage: the ram-capable layout of
-docs/engine.md (MAX-1B with its injector row 1.2 m into an 8-deg diverging
-combustor, :func:`ram_capable_vehicle`) at Mach 4.5, q = 75 kPa, alpha = 2 deg,
-ER 0.6 (neither preset has a ram band with all the fuel in the mixing field).
+and one ram-mode solve with a sonic passage: the MAX-1B preset (its ram-capable
+combustor, injector row 1.2 m into an 8-deg diverging section; docs/engine.md)
+at Mach 4.5, q = 75 kPa, alpha = 2 deg, ER 0.6.
 The engine entries carry the ODE right-hand sides and the chemistry-table
 look-ups.
 The paper quotes about 5 s per force evaluation on a 2.6 GHz core; the ratio is
@@ -15,8 +14,6 @@ reported as ``speedup_vs_paper``.
 from __future__ import annotations
 
 import math
-import re
-from importlib.resources import files
 
 from hyperascent.bench.timing import time_call
 from hyperascent.flight.condition import Controls, FlightCondition
@@ -26,34 +23,12 @@ from hyperascent.propulsion.inlet import solve_inlet
 from hyperascent.propulsion.nozzle import solve_nozzle
 from hyperascent.vehicle.vehicle import Vehicle
 
-__all__ = ["PAPER_FORCE_EVALUATION_TIME", "ram_capable_vehicle", "run_engine_benchmarks"]
+__all__ = ["PAPER_FORCE_EVALUATION_TIME", "run_engine_benchmarks"]
 
 #: Equivalence ratio of the ram-mode benchmark at Mach 4.5 (module docstring) [-].
 RAM_ER = 0.6
-#: Changes to the MAX-1B preset that make its combustor ram-capable (docs/engine.md,
-#: Limitations): the injector row where the duct has grown; the afterbody angle keeps
-#: the steeper body-side wall below the nose line.
-RAM_CAPABLE_LAYOUT = {"constant_area_length": 0.05, "divergent_length": 3.95,
-                      "divergence_angle_deg": 8.0, "distance_from_combustor_entrance": 1.2,
-                      "afterbody_angle_deg": 1.0}
 #: Time of one force evaluation of the original code [s] (paper §III.B, a 2.6 GHz core).
 PAPER_FORCE_EVALUATION_TIME = 5.0
-
-
-def ram_capable_vehicle() -> Vehicle:
-    """MAX-1B with its injector row 1.2 m into an 8-deg diverging combustor.
-
-    A study layout, not a preset: neither trimmed nor mapped (docs/vehicle-design.md).
-
-    Returns
-    -------
-    Vehicle
-        The MAX-1B preset with :data:`RAM_CAPABLE_LAYOUT` applied.
-    """
-    text = (files("hyperascent.vehicle") / "presets" / "max1b.toml").read_text()
-    for key, value in RAM_CAPABLE_LAYOUT.items():
-        text = re.sub(rf"^{key} = [0-9.]+", f"{key} = {value}", text, flags=re.MULTILINE)
-    return Vehicle.from_toml(text, source="MAX-1B, ram-capable layout")
 
 
 def run_engine_benchmarks(repeats: int = 3) -> list[dict]:
@@ -90,7 +65,7 @@ def run_engine_benchmarks(repeats: int = 3) -> list[dict]:
 
     comb = combustor()
 
-    ram_flowpath = ram_capable_vehicle().flowpath
+    ram_flowpath = Vehicle.from_preset("max1b").flowpath
     ram_condition = FlightCondition.from_dynamic_pressure(mach=4.5, dynamic_pressure=75e3,
                                                           alpha=math.radians(2.0))
     ram_inlet = solve_inlet(ram_flowpath, 4.5, ram_condition.pressure,

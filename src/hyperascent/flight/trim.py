@@ -43,12 +43,16 @@ from hyperascent.flight.forces import (
 )
 from hyperascent.flight.kinematics import steady_body_rates
 
-__all__ = ["UNKNOWNS", "TrimResult", "TrimSettings", "trim"]
+__all__ = ["START_EQUIVALENCE_RATIOS", "UNKNOWNS", "TrimResult", "TrimSettings", "trim"]
 
 #: The trim unknowns v, in order (Eq. 7).
 UNKNOWNS = ("alpha", "roll_angle", "equivalence_ratio", "elevon", "aileron", "rudder")
 #: Default aileron range [rad]: a small share of the elevon hinge limit (symmetric flight).
 _AILERON_SHARE = math.radians(2.0)
+#: Equivalence ratios tried, in order, when the default start (ER 0.5) has no engine solution
+#: (a dual-mode engine can have none between its scram limit and its ram band, e.g. MAX-1B at
+#: Mach 4.5, ER 0.5: docs/engine.md); the first with a solution starts the trim [-].
+START_EQUIVALENCE_RATIOS = (0.3, 0.2, 0.7, 1.0, 0.1, 1.5)
 #: The trim equations, in order (Eq. 8).
 EQUATIONS = ("speed_rate", "flight_path_rate", "heading_rate", "roll_acceleration",
              "pitch_acceleration", "yaw_acceleration")
@@ -240,7 +244,10 @@ def trim(vehicle, mach: float, dynamic_pressure: float, acceleration: float = 0.
         sigma_dot target [rad/s]; default 0 (great-circle flight due east on the equator).
     initial : TrimResult or sequence of float, optional
         Starting point: a nearby trim (continuation) or v = [alpha, phi, ER,
-        delta_e, delta_a, delta_r]. Default alpha = 2 deg, ER = 0.5, rest 0.
+        delta_e, delta_a, delta_r]. Default alpha = 2 deg, ER = 0.5, rest 0; where
+        the engine has no solution at that ER, the first of
+        :data:`START_EQUIVALENCE_RATIOS` that has one (the failed starts count
+        as evaluations).
     settings : TrimSettings, optional
     force_settings : ForceSettings, optional
     **position
@@ -297,6 +304,15 @@ def trim(vehicle, mach: float, dynamic_pressure: float, acceleration: float = 0.
         return values - targets
 
     lower, upper = settings.bounds(vehicle.mesh())
+    starts = 0
+    if initial is None:  # a default start without an engine solution: try other fuel flows
+        for er in (None, *START_EQUIVALENCE_RATIOS):
+            if er is not None:
+                v0[2] = er
+            starts += 1
+            if np.all(np.isfinite(residual(np.clip(v0, lower, upper)))):
+                break
+        engine_failures.clear()  # those were at the start's alpha, not steps of the solver
     solved = broyden_solve(residual, v0, tolerance=settings.tolerance, step=settings.step,
                            lower=lower, upper=upper,
                            max_evaluations=settings.max_evaluations)
@@ -327,8 +343,8 @@ def trim(vehicle, mach: float, dynamic_pressure: float, acceleration: float = 0.
         elevon=float(v[3]), aileron=float(v[4]), rudder=float(v[5]),
         fuel_mass_flow=float(engine.fuel_mass_flow),
         residual=dict(zip(EQUATIONS, (float(r) for r in residual_units), strict=True)),
-        evaluations=solved.evaluations, engine=engine, condition=cond, controls=_controls(v),
-        forces=forces,
+        evaluations=solved.evaluations + max(starts - 1, 0), engine=engine, condition=cond,
+        controls=_controls(v), forces=forces,
         targets={"acceleration": a, "flight_path_angle": gamma,
                  "flight_path_rate": gamma_rate, "heading_rate": heading_rate,
                  "dynamic_pressure": q, "fuel_fraction": fuel_fraction},

@@ -144,3 +144,33 @@ def test_stalled_trim_where_the_engine_stops_names_the_engine():
     assert reason.startswith("engine limit: no engine solution at ER 0.75 ")
     assert "thermally choked at s = 3.0 m" in reason
     assert _engine_limit([(0.5, "below")], x, "stalled") == ""
+
+
+def test_a_default_start_without_an_engine_solution_tries_other_fuel_flows(trimmed, monkeypatch):
+    """Where the engine has no solution at the default ER 0.5 (as MAX-1B at Mach 4.5 between its
+    scram limit and its ram band), the trim starts from the next ER that has one and converges
+    to the same trim; the failed start counts as an evaluation."""
+    import dataclasses
+    import importlib
+
+    trim_module = importlib.import_module("hyperascent.flight.trim")  # the package exports trim()
+    real = trim_module.vehicle_forces
+
+    def without_a_solution_at_half(vehicle, condition, controls, *args, **kwargs):
+        forces = real(vehicle, condition, controls, *args, **kwargs)
+        if abs(controls.equivalence_ratio - 0.5) < 0.01:
+            return dataclasses.replace(forces, force_b=np.full(3, np.nan))
+        return forces
+
+    monkeypatch.setattr(trim_module, "vehicle_forces", without_a_solution_at_half)
+    result = trim(VEHICLE, mach=8.0, dynamic_pressure=100e3, acceleration=1.0,
+                  fuel_fraction=FUEL)
+    assert result.converged, result.reason
+    assert result.equivalence_ratio == pytest.approx(trimmed.equivalence_ratio, abs=2e-3)
+    assert result.alpha == pytest.approx(trimmed.alpha, abs=math.radians(0.02))
+    monkeypatch.setattr(trim_module, "vehicle_forces", lambda *a, **k: dataclasses.replace(
+        real(*a, **k), force_b=np.full(3, np.nan)))
+    nowhere = trim(VEHICLE, mach=8.0, dynamic_pressure=100e3, acceleration=1.0,
+                   fuel_fraction=FUEL)
+    assert not nowhere.converged and "starting point" in nowhere.reason
+    assert nowhere.evaluations == 1 + len(trim_module.START_EQUIVALENCE_RATIOS)

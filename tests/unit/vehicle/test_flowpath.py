@@ -27,7 +27,7 @@ def vehicle(request):
 def test_stations_are_in_order_along_the_vehicle(vehicle):
     x = [vehicle.flowpath.stations[k] for k in range(1, 8)]
     assert all(a > b for a, b in itertools.pairwise(x))
-    assert vehicle.flowpath.stations[3] > vehicle.flowpath.injector_x > vehicle.flowpath.stations[4]
+    assert vehicle.flowpath.stations[3] > vehicle.flowpath.injector_x > vehicle.flowpath.stations[5]
 
 
 def test_duct_is_open_and_the_isolator_has_the_file_height(vehicle):

@@ -166,7 +166,10 @@ def test_ramp_and_combustor_wall_angles_follow_the_file(vehicle, mesh):
     for index, angle in enumerate(inlet.ramp_angles_deg):
         assert np.allclose(_angle_to_body_z_deg(mesh, f"ramp {index + 1}"), angle, atol=1e-9)
     divergence = _angle_to_body_z_deg(mesh, "combustor divergent")
-    assert np.allclose(divergence, 4.0, atol=1e-9)  # published, both vehicles
+    assert np.allclose(divergence, vehicle.config.engine.combustor.divergence_angle_deg,
+                       atol=1e-9)
+    if vehicle.name == "MAX-1A":
+        assert np.allclose(divergence, 4.0, atol=1e-9)  # published
     assert np.allclose(_angle_to_body_z_deg(mesh, "isolator"), 0.0, atol=1e-6)
 
 

@@ -46,20 +46,22 @@ def test_max1a_ramp_angles_are_the_published_ones():
     assert vehicle.flowpath.body_side_names[:2] == ("ramp 1", "ramp 2")
 
 
-def test_combustor_is_constant_area_then_diverges_at_4_deg(vehicle):
+def test_combustor_is_constant_area_then_diverges(vehicle):
+    """MAX-1A: constant area, then 4 deg [published]; MAX-1B: the ram-capable design's 8 deg."""
     flowpath = vehicle.flowpath
     x3, x4, x5 = (flowpath.stations[k] for k in (3, 4, 5))
     assert flowpath.duct_height(x4) == pytest.approx(flowpath.duct_height(x3), rel=1e-12)
     divergence = math.degrees(
         math.atan((flowpath.duct_height(x5) - flowpath.duct_height(x4)) / (x4 - x5))
     )
-    assert divergence == pytest.approx(4.0, abs=1e-9)
+    assert divergence == pytest.approx(4.0 if vehicle.name == "MAX-1A" else 8.0, abs=1e-9)
 
 
 def test_injectors(vehicle):
     injectors = vehicle.config.engine.injectors
     flowpath = vehicle.flowpath
-    assert flowpath.stations[3] - flowpath.injector_x == pytest.approx(0.14, abs=1e-12)
+    distance = 0.14 if vehicle.name == "MAX-1A" else 1.2  # [published]; MAX-1B: our design
+    assert flowpath.stations[3] - flowpath.injector_x == pytest.approx(distance, abs=1e-12)
     assert injectors.diameter == 0.0345
     assert injectors.ports_per_metre == 14.0
     assert round(injectors.ports_per_metre * vehicle.config.engine.width) == 30
@@ -87,7 +89,9 @@ def test_the_max1b_engine_keeps_width_injectors_and_is_designed_lower(vehicle):
     a = Vehicle.from_preset("max1a").config
     b = Vehicle.from_preset("max1b").config
     assert b.engine.width == a.engine.width
-    assert b.engine.injectors == a.engine.injectors
+    for name in ("diameter", "ports_per_metre", "wall", "exit_mach",
+                 "fuel_stagnation_temperature"):  # "same injector diameter and ports"
+        assert getattr(b.engine.injectors, name) == getattr(a.engine.injectors, name)
     assert b.body.length == a.body.length
     assert b.mass == a.mass
     assert b.engine.inlet.ramp_angles_deg != a.engine.inlet.ramp_angles_deg

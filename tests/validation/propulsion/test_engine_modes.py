@@ -3,8 +3,8 @@
 MAX-1A geometry (the paper's layout: injectors 0.14 m into the constant-area
 section) with station-2 states of a Mach 3 isolator entrance (T2 = 900 K,
 p2 = 70 kPa: a flight Mach of about 7 after the inlet). The sonic passage is
-shown on a ram-capable layout: MAX-1B with its injector row 1.2 m into an 8-deg
-diverging combustor (``ram_capable_vehicle``, docs/engine.md), at flight Mach 4.5. The
+shown on MAX-1B, whose combustor is ram-capable (its injector row 1.2 m into an 8-deg
+diverging section, docs/engine.md), at flight Mach 4.5. The
 numbers are what the model gives (not tuned); the tests check the mode logic
 and its continuity.
 """
@@ -15,7 +15,6 @@ import numpy as np
 import pytest
 
 import hyperascent as ha
-from hyperascent.bench.engine import ram_capable_vehicle
 from hyperascent.chemistry.store import default_table
 from hyperascent.constants import DEFAULT_MECHANISM
 from hyperascent.flight.condition import FlightCondition
@@ -65,8 +64,8 @@ def test_choked_scram_and_unstart_at_high_er(flowpath, table):
 
 
 def solve_ram_layout(table, mach, er):
-    """The ram-capable layout behind its inlet at q = 75 kPa, alpha = 2 deg, ER ``er``."""
-    flowpath = ram_capable_vehicle().flowpath
+    """MAX-1B behind its inlet at q = 75 kPa, alpha = 2 deg, ER ``er``."""
+    flowpath = ha.Vehicle.from_preset("max1b").flowpath
     alpha = np.radians(2.0)
     condition = FlightCondition.from_dynamic_pressure(mach=mach, dynamic_pressure=75e3,
                                                       alpha=alpha)
@@ -80,7 +79,7 @@ def solve_ram_layout(table, mach, er):
 
 @pytest.fixture(scope="module")
 def ram_case(table):
-    """Flight Mach 4.5, q = 75 kPa, alpha = 2 deg, ER 0.6 on the ram-capable layout."""
+    """Flight Mach 4.5, q = 75 kPa, alpha = 2 deg, ER 0.6 on MAX-1B."""
     return solve_ram_layout(table, 4.5, 0.6)
 
 
@@ -220,7 +219,7 @@ def test_scram_limit_moves_continuously_with_mach_2(flowpath, table):
 
 @pytest.mark.slow
 def test_a_core_filling_the_duct_at_sonic_speed_is_a_choke_not_an_error(table):
-    """Mach 5.5, ER 1.3 on the ram-capable layout: a supersonic-core trial fills the duct at
+    """Mach 5.5, ER 1.3 on MAX-1B: a supersonic-core trial fills the duct at
     M = 1.006, where the attached ODEs cannot start; it counts as a choke, not the
     inlet-Mach error it gave before. Every subsonic M3 stays subsonic, so the passage is
     sought across M3 = 1 (a core that turns subsonic while burning, then chokes): the
@@ -234,7 +233,7 @@ def test_a_core_filling_the_duct_at_sonic_speed_is_a_choke_not_an_error(table):
 
 @pytest.mark.slow
 def test_the_supersonic_core_window_the_coarse_scan_steps_over_is_found(table):
-    """Mach 5.5, ER 0.9 on the ram-capable layout: the five-point scan goes from a choking
+    """Mach 5.5, ER 0.9 on MAX-1B: the five-point scan goes from a choking
     core (M3 2.26) straight to one that turns subsonic and never reattaches (M3 1.64).
     Between them cores reach station 5 supersonic (measured: M3 2.067, p3/p2 4.55,
     eta_c 0.897); before the window search this point had no solution ("none")."""
