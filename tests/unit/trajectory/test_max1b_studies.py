@@ -1,0 +1,91 @@
+"""Ram-scram ascents of MAX-1B, Mach 4.5 -> 7, on a real map (examples/data, docs/studies.md).
+
+The paper's §IV.D (Figs. 16-19) flies MAX-1B from Mach 4.5 to 7 through the
+ram-scram transition and finds: a lower dynamic pressure keeps the engine in ram
+mode to a higher Mach number; the best constant q is below 100 kPa (55 kPa);
+free altitude beats every constant q, also with both ends held at 100 kPa. This
+map (q = 50, 75, 100 kPa x Mach 4.5:7:6 x a 0:4:5 x fuel 0.3, 0.5, both engine
+modes) lets us check those findings with the numbers docs/studies.md quotes
+(26 nodes evenly spaced in Mach number, tanks half full at Mach 4.5).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import hyperascent as ha
+from hyperascent.maps import load_map
+from hyperascent.trajectory.optimize import optimize_ascent
+from hyperascent.trajectory.surrogate import Surrogate
+
+MAP = Path(__file__).resolve().parents[3] / "examples" / "data" / "max1b_q50-100_mach4.5-7.nc"
+NODES = 26
+FUEL = 0.5
+#: Constant-q optima [kg] and the free-altitude paths A and B [kg] (docs/studies.md).
+QUOTED_CONSTANT_Q = {50e3: 2547.0, 75e3: 2156.1, 100e3: 2220.0}
+QUOTED_FREE = (2091.3, 2091.3)
+
+
+@pytest.fixture(scope="module")
+def surrogate():
+    return Surrogate.from_map(load_map(MAP))
+
+
+def run(surrogate, q, method, **options):
+    return optimize_ascent(surrogate, 4.5, 7.0, q, FUEL, method, nodes=NODES, spacing="mach",
+                           **options)
+
+
+def test_the_map_is_of_the_current_preset_in_both_modes():
+    ds = load_map(MAP)
+    assert ds.attrs["vehicle_file_hash"] == ha.Vehicle.from_preset("max1b").file_hash
+    assert list(ds["dynamic_pressure"].values) == [50e3, 75e3, 100e3]
+    assert ds.sizes["mach"] == 6 and ds.sizes["acceleration"] == 5
+    modes = set(np.asarray(ds["mode"].values).ravel()) - {""}
+    assert modes == {"ram", "scram"}
+
+
+def test_a_lower_dynamic_pressure_keeps_ram_mode_to_a_higher_mach_number():
+    """At a = 1 m/s^2, half tanks: ram at every Mach number at 50 kPa; scram from Mach 5.5 on
+    at 75 kPa (the paper's §IV.D: less air, more ER for the same thrust, thermal choking)."""
+    line = load_map(MAP).sel(fuel_fraction=0.5, acceleration=1.0)
+    ram = {q: [str(m) == "ram" for m in line["mode"].sel(dynamic_pressure=q).values]
+           for q in (50e3, 75e3, 100e3)}
+    assert all(ram[50e3][1:])
+    last_ram = {q: max(i for i, r in enumerate(flags) if r) for q, flags in ram.items()}
+    assert last_ram[50e3] > last_ram[75e3] >= last_ram[100e3]
+
+
+def test_constant_q_optima_agree_and_the_best_constant_q_is_below_100_kpa(surrogate):
+    fuel = {}
+    for q in (50e3, 75e3, 100e3):
+        best = run(surrogate, q, "direct")
+        for method in ("sequential", "dynamic_programming"):
+            assert run(surrogate, q, method).fuel_used == pytest.approx(best.fuel_used, rel=1e-3)
+        assert best.fuel_used <= run(surrogate, q, "max_acceleration").fuel_used * (1 + 1e-9)
+        # lower constant accelerations cost much more (the paper's Table 2 and Fig. 17)
+        assert run(surrogate, q, "constant", acceleration=1.0).fuel_used > 1.3 * best.fuel_used
+        fuel[q] = best.fuel_used
+    assert fuel == pytest.approx(QUOTED_CONSTANT_Q, abs=0.5)
+    assert min(fuel, key=fuel.get) < 100e3
+
+
+def test_free_altitude_beats_every_constant_q_with_ends_free_or_fixed(surrogate):
+    """Trajectories A (ends free) and B (both ends at 100 kPa) of the paper's Fig. 19."""
+    constant = min(run(surrogate, q, "direct").fuel_used for q in (50e3, 75e3, 100e3))
+    a = run(surrogate, "free", "direct", dynamic_pressure_bounds=(50e3, 100e3))
+    b = run(surrogate, "free", "direct", dynamic_pressure_bounds=(50e3, 100e3),
+            dynamic_pressure_start=100e3, dynamic_pressure_end=100e3)
+    assert a.fuel_used == pytest.approx(QUOTED_FREE[0], abs=0.5)
+    assert b.fuel_used == pytest.approx(QUOTED_FREE[1], abs=0.5)
+    assert a.fuel_used <= b.fuel_used * (1 + 1e-9)
+    assert a.fuel_used < constant
+    for path in (a, b):
+        q = np.asarray(path.dynamic_pressure)
+        assert np.all((q >= 50e3 - 1e-6) & (q <= 100e3 + 1e-6))
+        assert np.all(np.abs(path.flight_path_angle) <= np.radians(4.0) + 1e-9)
+    assert b.dynamic_pressure[0] == pytest.approx(100e3)
+    assert b.dynamic_pressure[-1] == pytest.approx(100e3)
