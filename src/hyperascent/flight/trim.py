@@ -306,9 +306,8 @@ def trim(vehicle, mach: float, dynamic_pressure: float, acceleration: float = 0.
     lower, upper = settings.bounds(vehicle.mesh())
     starts = 0
     if initial is None:  # a default start without an engine solution: try other fuel flows
-        for er in (None, *START_EQUIVALENCE_RATIOS):
-            if er is not None:
-                v0[2] = er
+        for er in (v0[2], *START_EQUIVALENCE_RATIOS):
+            v0[2] = er
             starts += 1
             if np.all(np.isfinite(residual(np.clip(v0, lower, upper)))):
                 break

@@ -8,6 +8,8 @@ limits tighter than the vehicle's and must name the limit.
 
 from __future__ import annotations
 
+import dataclasses
+import importlib
 import math
 
 import numpy as np
@@ -150,9 +152,6 @@ def test_a_default_start_without_an_engine_solution_tries_other_fuel_flows(trimm
     """Where the engine has no solution at the default ER 0.5 (as MAX-1B at Mach 4.5 between its
     scram limit and its ram band), the trim starts from the next ER that has one and converges
     to the same trim; the failed start counts as an evaluation."""
-    import dataclasses
-    import importlib
-
     trim_module = importlib.import_module("hyperascent.flight.trim")  # the package exports trim()
     real = trim_module.vehicle_forces
 
