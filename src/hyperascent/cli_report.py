@@ -96,7 +96,7 @@ def _free_row(trajectory, message: str) -> dict:
 
 
 def _command_report(args: argparse.Namespace) -> None:
-    from hyperascent.report.html import run_free_altitude, run_study, write_report
+    from hyperascent.report.html import run_fixed_ends, run_free_altitude, run_study, write_report
     from hyperascent.trajectory.surrogate import Surrogate
     from hyperascent.vehicle import load_vehicle
 
@@ -119,6 +119,9 @@ def _command_report(args: argparse.Namespace) -> None:
     free, free_runs, free_message = run_free_altitude(
         surrogate, mach=mach or tuple(surrogate.mach_range), fuel_fraction_start=fuel,
         nodes=args.nodes)
+    fixed, fixed_message = (None, "") if free is None else run_fixed_ends(
+        surrogate, mach=mach or tuple(surrogate.mach_range), fuel_fraction_start=fuel,
+        nodes=args.nodes)
     settings = {"surrogate": f"polynomial of degree {surrogate.degree} in acceleration, "
                 "cardinal splines in Mach number, fuel fraction and q",
                 "scram only": "yes" if surrogate.scram_only else "no",
@@ -128,7 +131,9 @@ def _command_report(args: argparse.Namespace) -> None:
     try:
         page = write_report(out, vehicle=vehicle, map_dataset=ds, trajectories=runs,
                             provenance=provenance, settings=settings, free_altitude=free,
-                            free_altitude_runs=free_runs, free_altitude_message=free_message)
+                            free_altitude_runs=free_runs, free_altitude_message=free_message,
+                            free_altitude_fixed_ends=fixed,
+                            free_altitude_fixed_ends_message=fixed_message, surrogate=surrogate)
     except OSError as error:
         raise ReportCommandError(f"--out {out}: cannot write: "
                                  f"{error.strerror or error}") from None
@@ -137,7 +142,8 @@ def _command_report(args: argparse.Namespace) -> None:
         print(json.dumps({"study": str(study), "map": str(study / MAP_FILE),
                           "report": str(page),
                           "vehicle": None if vehicle is None else vehicle.name,
-                          "results": rows, "free_altitude": _free_row(free, free_message)},
+                          "results": rows, "free_altitude": _free_row(free, free_message),
+                          "free_altitude_fixed_ends": _free_row(fixed, fixed_message)},
                          indent=2))
         return
     print(f"{'q [kPa]':>8s}  {'trajectory':32s} {'fuel [kg]':>10s} {'time [s]':>9s}")
@@ -150,6 +156,11 @@ def _command_report(args: argparse.Namespace) -> None:
         q = free.dynamic_pressure
         print(f"{'free':>8s}  {'free altitude (direct)':32s} {free.fuel_used:10.1f} "
               f"{free.total_time:9.1f}  q {min(q) / 1e3:.1f}-{max(q) / 1e3:.1f} kPa")
+    if fixed is not None:
+        q = fixed.dynamic_pressure
+        print(f"{'free':>8s}  {'free altitude, ends fixed':32s} {fixed.fuel_used:10.1f} "
+              f"{fixed.total_time:9.1f}  q {min(q) / 1e3:.1f}-{max(q) / 1e3:.1f} kPa, "
+              f"{q[0] / 1e3:g} kPa at both ends")
     print(f"wrote {page}")
 
 

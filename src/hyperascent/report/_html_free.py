@@ -18,7 +18,8 @@ from matplotlib.figure import Figure
 from hyperascent.errors import HyperAscentError
 from hyperascent.report._html_page import figure_tag, number, paragraph, table
 
-__all__ = ["FREE_BOUNDS", "free_altitude_section", "plot_free_altitude", "run_free_altitude"]
+__all__ = ["FREE_BOUNDS", "free_altitude_section", "plot_free_altitude", "run_fixed_ends",
+           "run_free_altitude"]
 
 #: The paper's dynamic-pressure corridor of a free-altitude path [Pa] (§IV.D).
 FREE_BOUNDS = (50e3, 100e3)
@@ -26,7 +27,7 @@ FREE_BOUNDS = (50e3, 100e3)
 
 def run_free_altitude(surrogate, *, mach, fuel_fraction_start: float, nodes: int,
                       bounds=FREE_BOUNDS, dynamic_pressure_start: float | None = None,
-                      dynamic_pressure_end: float | None = None):
+                      dynamic_pressure_end: float | None = None, constant: bool = True):
     """Return (free path or None, constant-q direct runs, message) of a study.
 
     Parameters
@@ -44,6 +45,8 @@ def run_free_altitude(surrogate, *, mach, fuel_fraction_start: float, nodes: int
         range; default :data:`FREE_BOUNDS`.
     dynamic_pressure_start, dynamic_pressure_end : float, optional
         q fixed at the first / last node [Pa]; None: free.
+    constant : bool
+        Also run the direct optimum at each map q inside the bounds (default).
 
     Returns
     -------
@@ -68,7 +71,7 @@ def run_free_altitude(surrogate, *, mach, fuel_fraction_start: float, nodes: int
                           f"{levels[-1] / 1e3:g} kPa.")
     start, end = float(mach[0]), float(mach[1])
     runs = []
-    for q in levels[(levels >= low) & (levels <= high)]:
+    for q in levels[(levels >= low) & (levels <= high)] if constant else ():
         common = {"label": f"direct at q = {q / 1e3:g} kPa", "method": "direct",
                   "dynamic_pressure": float(q), "mach_start": start, "mach_end": end,
                   "fuel_fraction_start": float(fuel_fraction_start)}
@@ -89,7 +92,43 @@ def run_free_altitude(surrogate, *, mach, fuel_fraction_start: float, nodes: int
     return trajectory, runs, ""
 
 
-def plot_free_altitude(trajectory, constant_runs=(), figsize=(12.0, 4.4)) -> Figure:
+def run_fixed_ends(surrogate, *, mach, fuel_fraction_start: float, nodes: int,
+                   bounds=FREE_BOUNDS):
+    """Return (free path with q at the top bound at both ends, or None; message).
+
+    The paper's trajectory B (§IV.D, Fig. 19): a and q free at every inner
+    node, q fixed at the highest of ``bounds`` (clipped to the surrogate's
+    range) at the first and last node.
+
+    Parameters
+    ----------
+    surrogate : Surrogate
+        The fitted map; it needs two or more dynamic pressures.
+    mach : tuple of float
+        (start, end) Mach numbers [-].
+    fuel_fraction_start : float
+        Fuel on board at the start over the tank capacity [-].
+    nodes : int
+        Nodes of the path [-].
+    bounds : tuple of float
+        (lowest, highest) q of the path [Pa]; default :data:`FREE_BOUNDS`.
+
+    Returns
+    -------
+    tuple
+        (Trajectory or None, message saying why there is none).
+    """
+    levels = np.asarray(surrogate.dynamic_pressures, dtype=float)
+    high = min(float(bounds[1]), float(levels[-1]))
+    trajectory, _, message = run_free_altitude(
+        surrogate, mach=mach, fuel_fraction_start=fuel_fraction_start, nodes=nodes,
+        bounds=bounds, dynamic_pressure_start=high, dynamic_pressure_end=high,
+        constant=False)
+    return trajectory, message
+
+
+def plot_free_altitude(trajectory, constant_runs=(), figsize=(12.0, 4.4), *,
+                       fixed_ends=None) -> Figure:
     """Draw q(M) and a(M) of the free-altitude path over the constant-q direct optima.
 
     Parameters
@@ -101,6 +140,9 @@ def plot_free_altitude(trajectory, constant_runs=(), figsize=(12.0, 4.4)) -> Fig
         trajectory are left out).
     figsize : tuple of float
         Figure size [in].
+    fixed_ends : Trajectory, optional
+        A second free-altitude path, with q fixed at both ends (the paper's
+        trajectory B), drawn beside the first (A).
 
     Returns
     -------
@@ -117,10 +159,15 @@ def plot_free_altitude(trajectory, constant_runs=(), figsize=(12.0, 4.4)) -> Fig
         left.plot(t.mach, np.asarray(t.dynamic_pressure) / 1e3, color=colour, linestyle="--",
                   linewidth=1.2, label=label)
         right.plot(t.mach, t.acceleration, color=colour, linestyle="--", linewidth=1.2)
-    t = trajectory
-    left.plot(t.mach, np.asarray(t.dynamic_pressure) / 1e3, color="C0", linewidth=2.4,
-              marker="o", markersize=3, label=f"free altitude: {t.fuel_used:.1f} kg")
-    right.plot(t.mach, t.acceleration, color="C0", linewidth=2.4, marker="o", markersize=3)
+    paths = [(trajectory, "free altitude", "C0")]
+    if fixed_ends is not None:
+        paths = [(trajectory, "free altitude A (ends free)", "C0"),
+                 (fixed_ends, "free altitude B (ends fixed)", "0.2")]
+    for t, label, colour in paths:
+        left.plot(t.mach, np.asarray(t.dynamic_pressure) / 1e3, color=colour, linewidth=2.4,
+                  marker="o", markersize=3, label=f"{label}: {t.fuel_used:.1f} kg")
+        right.plot(t.mach, t.acceleration, color=colour, linewidth=2.4, marker="o",
+                   markersize=3)
     left.set_xlabel("Mach number [-]")
     left.set_ylabel("dynamic pressure q [kPa]")
     left.set_title("dynamic pressure q(M)")
@@ -134,7 +181,8 @@ def plot_free_altitude(trajectory, constant_runs=(), figsize=(12.0, 4.4)) -> Fig
     return figure
 
 
-def free_altitude_section(trajectory, runs, message: str = "", dpi: int = 90) -> str:
+def free_altitude_section(trajectory, runs, message: str = "", dpi: int = 90, *,
+                          fixed_ends=None, fixed_ends_message: str = "") -> str:
     """Show the free-altitude path beside the direct optimum at each constant q.
 
     Parameters
@@ -147,6 +195,11 @@ def free_altitude_section(trajectory, runs, message: str = "", dpi: int = 90) ->
         Why there is no path, when ``trajectory`` is None.
     dpi : int
         Resolution of the figure.
+    fixed_ends : Trajectory, optional
+        The free-altitude path with q fixed at both ends (:func:`run_fixed_ends`,
+        the paper's trajectory B).
+    fixed_ends_message : str
+        Why there is no such path, when ``fixed_ends`` is None.
 
     Returns
     -------
@@ -162,9 +215,18 @@ def free_altitude_section(trajectory, runs, message: str = "", dpi: int = 90) ->
     rows = [[run.label, number(run.fuel_used, 1), number(run.total_time, 1), ""]
             if run.trajectory is not None else [run.label, "not flyable", "", run.error[:120]]
             for run in runs]
-    rows.append(["free altitude", number(trajectory.fuel_used, 1),
-                 number(trajectory.total_time, 1),
+    rows.append(["free altitude" if fixed_ends is None else "free altitude A (ends free)",
+                 number(trajectory.fuel_used, 1), number(trajectory.total_time, 1),
                  f"q from {q.min() / 1e3:.1f} to {q.max() / 1e3:.1f} kPa"])
+    if fixed_ends is not None:
+        q_fixed = np.asarray(fixed_ends.dynamic_pressure, dtype=float)
+        rows.append(["free altitude B (ends fixed)", number(fixed_ends.fuel_used, 1),
+                     number(fixed_ends.total_time, 1),
+                     f"q from {q_fixed.min() / 1e3:.1f} to {q_fixed.max() / 1e3:.1f} kPa, "
+                     f"{q_fixed[0] / 1e3:g} kPa at both ends"])
+    elif fixed_ends_message:
+        rows.append(["free altitude B (ends fixed)", "not flyable", "",
+                     fixed_ends_message[:160]])
     best = min((r.fuel_used for r in constant), default=math.nan)
     words = ("The acceleration and the dynamic pressure chosen at every node (paper §IV.D), "
              "|flight-path angle| <= 4 deg, q within the 50-100 kPa corridor where the map "
@@ -176,7 +238,7 @@ def free_altitude_section(trajectory, runs, message: str = "", dpi: int = 90) ->
     parts = [paragraph(words),
              table(["path", "fuel used [kg]", "time [s]", "note"], rows,
                    table_id="free-altitude"),
-             figure_tag(plot_free_altitude(trajectory, constant),
+             figure_tag(plot_free_altitude(trajectory, constant, fixed_ends=fixed_ends),
                         "Free-altitude path: q(M) and a(M) against the constant-q optima "
                         "(cf. the paper's Fig. 19).", dpi)]
     return "".join(parts)

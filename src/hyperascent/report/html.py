@@ -4,10 +4,11 @@
 summary), the operating map (Figs. 7 and 8, the fuel flow, the points by
 outcome and reason), the optimised trajectories against the baselines (a(M),
 cumulative fuel, fuel and time of each method), the paper's Table 2 beside
-ours, the free-altitude path against the constant-q optima (maps at two or
-more dynamic pressures), the model settings and provenance, and the validation summary. Figures
-are embedded as base64 PNG, the style sheet is inline: the page needs no
-network and no JavaScript. All text is escaped.
+ours, the fuel against dynamic pressure (Figs. 17 and 18) and the
+free-altitude paths A and B against the constant-q optima (Fig. 19; maps at
+two or more dynamic pressures), the model settings and provenance, and the
+validation summary. Figures are embedded as base64 PNG, the style sheet is
+inline: the page needs no network and no JavaScript. All text is escaped.
 
 :func:`run_study` runs the optimisers and baselines the page shows.
 """
@@ -18,7 +19,8 @@ import datetime
 import platform
 from pathlib import Path
 
-from hyperascent.report._html_free import free_altitude_section, run_free_altitude
+from hyperascent.report._html_dynamic_pressure import dynamic_pressure_section
+from hyperascent.report._html_free import free_altitude_section, run_fixed_ends, run_free_altitude
 from hyperascent.report._html_page import page
 from hyperascent.report._html_sections import (
     map_section,
@@ -31,8 +33,8 @@ from hyperascent.report._html_sections import (
 from hyperascent.report._html_simulation import simulation_section
 from hyperascent.report._html_study import MethodRun, as_runs, run_study
 
-__all__ = ["REPORT_FILE", "MethodRun", "cached_chemistry_provenance", "run_free_altitude",
-           "run_study", "write_report"]
+__all__ = ["REPORT_FILE", "MethodRun", "cached_chemistry_provenance", "run_fixed_ends",
+           "run_free_altitude", "run_study", "write_report"]
 
 #: Name of the page inside the output folder.
 REPORT_FILE = "index.html"
@@ -77,6 +79,12 @@ def _provenance_rows(vehicle, map_dataset, provenance) -> list:
     return rows
 
 
+def _same_nodes(free_altitude_runs, runs) -> list:
+    """Return the constant-q optima on the free paths' nodes if there are any, else the study's."""
+    on_free_nodes = [r for r in free_altitude_runs if r.trajectory is not None]
+    return on_free_nodes or runs
+
+
 def _settings(runs, settings) -> dict:
     known = {}
     if runs:
@@ -90,7 +98,9 @@ def _settings(runs, settings) -> dict:
 def write_report(out_dir, vehicle=None, map_dataset=None, trajectories=None, provenance=None,
                  *, settings=None, chemistry="cache", title=None, dpi: int = 90,
                  simulation=None, simulation_message: str = "", free_altitude=None,
-                 free_altitude_runs=(), free_altitude_message: str = "") -> Path:
+                 free_altitude_runs=(), free_altitude_message: str = "",
+                 free_altitude_fixed_ends=None, free_altitude_fixed_ends_message: str = "",
+                 surrogate=None) -> Path:
     """Write the study report, one self-contained HTML page.
 
     Parameters
@@ -128,6 +138,14 @@ def write_report(out_dir, vehicle=None, map_dataset=None, trajectories=None, pro
         The constant-q direct optima it is compared with (:func:`run_free_altitude`).
     free_altitude_message : str
         Why there is no free-altitude path.
+    free_altitude_fixed_ends : Trajectory, optional
+        The free-altitude path with q fixed at both ends (:func:`run_fixed_ends`,
+        the paper's trajectory B).
+    free_altitude_fixed_ends_message : str
+        Why there is no such path.
+    surrogate : Surrogate, optional
+        The fitted map of the study: the engine mode along each path (the
+        ram-to-scram transition in the dynamic-pressure section).
 
     Returns
     -------
@@ -145,8 +163,15 @@ def write_report(out_dir, vehicle=None, map_dataset=None, trajectories=None, pro
         ("maps", "The operating map", map_section(map_dataset, dpi)),
         ("trajectories", "Optimised trajectories and baselines", trajectory_section(runs, dpi)),
         ("table2", "Table 2: ours beside the paper's", paper_section(runs, name)),
+        ("dynamic-pressure", "Fuel against dynamic pressure",
+         dynamic_pressure_section(
+             _same_nodes(free_altitude_runs, runs),
+             free_paths={"A": free_altitude, "B": free_altitude_fixed_ends},
+             vehicle_name=name, surrogate=surrogate, dpi=dpi)),
         ("free-altitude", "Free altitude",
-         free_altitude_section(free_altitude, free_altitude_runs, free_altitude_message, dpi)),
+         free_altitude_section(free_altitude, free_altitude_runs, free_altitude_message, dpi,
+                               fixed_ends=free_altitude_fixed_ends,
+                               fixed_ends_message=free_altitude_fixed_ends_message)),
         ("simulation", "Time-domain check", simulation_section(simulation, simulation_message)),
         ("provenance", "Model settings and provenance",
          provenance_section(_provenance_rows(vehicle, map_dataset, provenance),

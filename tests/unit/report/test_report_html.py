@@ -25,8 +25,8 @@ from hyperascent.report.html import MethodRun, run_free_altitude, run_study, wri
 from hyperascent.trajectory import Surrogate
 
 REPOSITORY = Path(__file__).resolve().parents[3]
-SECTIONS = ("vehicle", "maps", "trajectories", "table2", "free-altitude", "provenance",
-            "validation")
+SECTIONS = ("vehicle", "maps", "trajectories", "table2", "dynamic-pressure", "free-altitude",
+            "provenance", "validation")
 VOID = {"meta", "img", "br", "hr", "link", "input"}
 
 
@@ -331,6 +331,17 @@ def test_report_json_has_the_free_path_of_a_multi_q_map(tmp_path, capsys):
     status = cli.main(["report", str(study), "--nodes", "7", "--mach", "7:9", "--json"])
     captured = capsys.readouterr()
     assert status == 0, captured.err
-    free = json.loads(captured.out)["free_altitude"]
+    result = json.loads(captured.out)
+    free, fixed = result["free_altitude"], result["free_altitude_fixed_ends"]
     assert free["computed"] and free["fuel_used_kg"] > 0.0
     assert len(free["dynamic_pressure_kpa"]) == 7
+    # trajectory B: q at the top of the corridor at both ends, no less fuel than A
+    assert fixed["computed"] and fixed["fuel_used_kg"] >= free["fuel_used_kg"] * (1 - 1e-6)
+    assert fixed["dynamic_pressure_kpa"][0] == pytest.approx(100.0)
+    assert fixed["dynamic_pressure_kpa"][-1] == pytest.approx(100.0)
+    page = parse(Path(result["report"]))
+    rows = page.tables["fuel-against-q"][1:]
+    assert [row[0] for row in rows[:2]] == ["75", "100"]
+    assert [row[1] for row in rows[2:]] == ["free altitude A", "free altitude B"]
+    assert [row[0] for row in page.tables["free-altitude"][-2:]] == [
+        "free altitude A (ends free)", "free altitude B (ends fixed)"]

@@ -1,0 +1,163 @@
+"""Figures that compare ascents across dynamic pressure (like the paper's Figs. 17 and 18).
+
+Drawing only, no physics: :func:`plot_fuel_against_dynamic_pressure` draws the
+minimum fuel of the constant-q ascents against q, with free-altitude paths
+and published values beside them (Fig. 17); :func:`plot_ascent_comparison`
+draws two or more ascents side by side: the cumulative fuel against Mach
+number, the fuel mass flow against time, and the integrand of Eq. (14),
+mdot_f / a, against Mach number (Fig. 18 a-c), with the ram-to-scram
+transition of each marked when its modes are given.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+from matplotlib.figure import Figure
+
+__all__ = ["plot_ascent_comparison", "plot_fuel_against_dynamic_pressure",
+           "ram_to_scram_mach"]
+
+
+def ram_to_scram_mach(mach, modes) -> float:
+    """Return the Mach number of the first node in scram mode after one in ram mode [-].
+
+    Parameters
+    ----------
+    mach : array_like
+        Mach number of each node of a path [-].
+    modes : sequence of str
+        Engine mode at each node (``"ram"``, ``"scram"``, ``""`` where it
+        does not trim).
+
+    Returns
+    -------
+    float
+        The node's Mach number; NaN if the path never goes from ram to scram.
+    """
+    mach = np.asarray(mach, dtype=float)
+    seen_ram = False
+    for m, mode in zip(mach, modes, strict=True):
+        if mode == "ram":
+            seen_ram = True
+        elif mode == "scram" and seen_ram:
+            return float(m)
+    return float("nan")
+
+
+def plot_fuel_against_dynamic_pressure(runs, *, free_paths: Mapping | None = None,
+                                       published: Mapping | None = None,
+                                       figsize=(7.5, 4.6)) -> Figure:
+    """Draw the fuel of each constant-q ascent against its dynamic pressure (cf. Fig. 17).
+
+    Parameters
+    ----------
+    runs : sequence of MethodRun
+        One run per dynamic pressure (the least-fuel optimum there); runs
+        without a trajectory are left out.
+    free_paths : mapping of str to Trajectory, optional
+        Free-altitude paths, drawn as horizontal lines labelled by their key.
+    published : mapping, optional
+        Values to draw beside ours: ``{"constant": {q [Pa]: fuel [kg]},
+        "free": {label: fuel [kg]}, "source": str}``.
+    figsize : tuple of float
+        Figure size [in].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Fuel used [kg] against dynamic pressure [kPa].
+    """
+    figure = Figure(figsize=figsize, layout="constrained")
+    axes = figure.subplots()
+    drawn = sorted((r for r in runs if r.trajectory is not None),
+                   key=lambda r: r.dynamic_pressure)
+    if drawn:
+        q = np.array([r.dynamic_pressure for r in drawn]) / 1e3
+        fuel = np.array([r.fuel_used for r in drawn])
+        axes.plot(q, fuel, color="C0", marker="o", linewidth=2.0,
+                  label="ours: optimum at constant q")
+        best = int(np.argmin(fuel))
+        axes.plot(q[best], fuel[best], color="C0", marker="*", markersize=14, linestyle="",
+                  label=f"ours: best constant q, {q[best]:g} kPa")
+    for k, (label, path) in enumerate((free_paths or {}).items()):
+        axes.axhline(path.fuel_used, color=f"C{k + 1}", linestyle="--", linewidth=1.4,
+                     label=f"ours: free altitude {label}, {path.fuel_used:.1f} kg")
+    if published:
+        source = published.get("source", "published")
+        constant = published.get("constant", {})
+        if constant:
+            axes.plot(np.array(list(constant)) / 1e3, list(constant.values()), color="0.3",
+                      marker="s", linestyle=":", label=f"{source}: constant q")
+        for k, (label, value) in enumerate(published.get("free", {}).items()):
+            axes.axhline(value, color=f"C{k + 1}", linestyle=":", linewidth=1.0,
+                         label=f"{source}: free altitude {label}, {value:g} kg")
+    axes.set_xlabel("dynamic pressure q [kPa]")
+    axes.set_ylabel("fuel used [kg]")
+    axes.set_title("fuel of the ascent against dynamic pressure")
+    axes.grid(True, color="0.9")
+    axes.legend(fontsize=8)
+    return figure
+
+
+def plot_ascent_comparison(runs, *, modes: Mapping[str, Sequence[str]] | None = None,
+                           figsize=(13.0, 4.4)) -> Figure:
+    """Draw ascents side by side: cumulative fuel, fuel flow in time, mdot_f/a (cf. Fig. 18).
+
+    Parameters
+    ----------
+    runs : sequence of MethodRun
+        The ascents to compare; those without a trajectory are left out.
+    modes : mapping of str to sequence of str, optional
+        Engine mode at each node, keyed by the run's label: the first scram
+        node after a ram one (:func:`ram_to_scram_mach`) is marked on each
+        panel.
+    figsize : tuple of float
+        Figure size [in].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Left: fuel burnt since the start [kg] against Mach number (Fig. 18a).
+        Middle: fuel mass flow [kg/s] against time [s] (Fig. 18b). Right: the
+        integrand of Eq. (14), mdot_f / a [kg/(m/s)], against Mach number
+        (Fig. 18c): the fuel spent per unit of speed gained.
+    """
+    figure = Figure(figsize=figsize, layout="constrained")
+    cumulative, in_time, integrand = figure.subplots(1, 3)
+    for k, run in enumerate(r for r in runs if r.trajectory is not None):
+        t = run.trajectory
+        colour = f"C{k}"
+        per_speed = np.asarray(t.fuel_mass_flow) / np.asarray(t.acceleration)
+        label = f"{run.label}: {t.fuel_used:.1f} kg"
+        cumulative.plot(t.mach, t.cumulative_fuel, color=colour, linewidth=2.0, label=label)
+        in_time.plot(t.time, t.fuel_mass_flow, color=colour, linewidth=2.0)
+        integrand.plot(t.mach, per_speed, color=colour, linewidth=2.0)
+        node_modes = None if modes is None else modes.get(run.label)
+        if node_modes is None:
+            continue
+        switch = ram_to_scram_mach(t.mach, node_modes)
+        if np.isfinite(switch):
+            at = int(np.flatnonzero(np.asarray(t.mach) == switch)[0])
+            for axes, x, y in ((cumulative, switch, t.cumulative_fuel[at]),
+                               (in_time, t.time[at], t.fuel_mass_flow[at]),
+                               (integrand, switch, per_speed[at])):
+                axes.plot(x, y, color=colour, marker="v", markersize=9, linestyle="")
+    cumulative.set_xlabel("Mach number [-]")
+    cumulative.set_ylabel("fuel burnt since the start [kg]")
+    cumulative.set_title("(a) cumulative fuel")
+    in_time.set_xlabel("time [s]")
+    in_time.set_ylabel("fuel mass flow [kg/s]")
+    in_time.set_title("(b) fuel mass flow in time")
+    integrand.set_xlabel("Mach number [-]")
+    integrand.set_ylabel("mdot_f / a [kg/(m/s)]")
+    integrand.set_title("(c) integrand of Eq. (14)")
+    for axes in (cumulative, in_time, integrand):
+        axes.grid(True, color="0.9")
+    title = "ascents compared"
+    if modes:
+        title += " (triangles: first node in scram mode after ram)"
+    figure.suptitle(title)
+    figure.legend(loc="outside right upper", fontsize=8, title="fuel used")
+    return figure
