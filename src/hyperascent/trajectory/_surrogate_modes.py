@@ -17,7 +17,8 @@ import numpy as np
 __all__ = ["classify", "first_true"]
 
 
-def classify(acceleration: np.ndarray, limits: dict) -> np.ndarray:
+def classify(acceleration: np.ndarray, limits: dict,
+             feasible_limit: np.ndarray | None = None) -> np.ndarray:
     """Mode of each point from its per-mode envelopes.
 
     Parameters
@@ -27,15 +28,23 @@ def classify(acceleration: np.ndarray, limits: dict) -> np.ndarray:
     limits : dict
         Mode name -> largest trimmed acceleration in that mode at each point
         [m/s^2] (NaN: none), in order of increasing fuel flow (scram, ram).
+    feasible_limit : numpy.ndarray, optional
+        Largest trimmed acceleration in any mode at each point [m/s^2]: a
+        point within it but above every per-mode limit is in the last mode
+        (it is above the earlier modes' limits, so in a later one).
 
     Returns
     -------
     numpy.ndarray
-        The first mode whose limit a does not exceed, ``""`` if none.
+        The first mode whose limit a does not exceed, else the last mode if a
+        is within ``feasible_limit``, else ``""``.
     """
     out = np.full(acceleration.shape, "", dtype="<U5")
-    for name in reversed(list(limits)):  # later modes first; earlier ones override below
-        with np.errstate(invalid="ignore"):
+    names = list(limits)
+    with np.errstate(invalid="ignore"):
+        if feasible_limit is not None and names:
+            out[acceleration <= feasible_limit] = names[-1]
+        for name in reversed(names):  # later modes first; earlier ones override below
             out[acceleration <= limits[name]] = name
     return out
 

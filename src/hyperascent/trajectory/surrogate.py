@@ -399,6 +399,10 @@ class Surrogate:
         Scram where a <= max_acceleration(mode="scram"), else ram where
         a <= max_acceleration(mode="ram"): on a line the engine goes from
         scram at low fuel flow to ram at high (thermal choking, paper §II.E).
+        A feasible point (a <= :meth:`max_acceleration`) above every per-mode
+        envelope is in the last mode, ram: the envelopes are interpolated
+        apart, and between a line whose top is ram and one with no ram point
+        (its ram envelope NaN) the feasible one can exceed the scram one.
         The ram–scram boundary at a given a is the Mach number where this
         changes (:meth:`transition_mach`).
 
@@ -419,7 +423,8 @@ class Surrogate:
         limits = {name: self.max_acceleration(x["mach"], x["fuel_fraction"],
                                               x["dynamic_pressure"], mode=name)
                   for name in self.modes}
-        return classify(x["acceleration"], limits).reshape(shape)
+        feasible = self.max_acceleration(x["mach"], x["fuel_fraction"], x["dynamic_pressure"])
+        return classify(x["acceleration"], limits, feasible).reshape(shape)
 
     def transition_mach(self, acceleration, fuel_fraction, dynamic_pressure) -> np.ndarray:
         """Mach number where the engine, flown at constant a, f, q, first turns scram [-].

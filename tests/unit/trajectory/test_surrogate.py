@@ -247,6 +247,28 @@ def test_mode_is_scram_below_the_boundary_ram_above_and_empty_beyond_the_envelop
                            ).mode(9.0, 1.0, 0.5, 75e3)
 
 
+def test_a_feasible_point_above_both_mode_envelopes_is_ram():
+    """Between a line topped by ram and one with no ram point the envelopes part.
+
+    At M = 13 only scram trims (a <= 2: the ram envelope is NaN on the cells
+    touching it); at M = 12 ram trims up to 5. Between them the feasible
+    envelope interpolates 5 -> 2 while the scram one stays at 2, so a point
+    above 2 and within the feasible envelope can only be in the later mode.
+    """
+    def trims(M, a, f, q):
+        return a <= np.where(M == 13.0, 2.0, 5.0)
+
+    s = Surrogate.from_map(synthetic_map(
+        mode=lambda M, a, f, q: np.where(a < 3.0, "scram", "ram"), trims=trims))
+    top = float(s.max_acceleration(12.5, 0.5, 75e3))
+    assert 2.0 < top < 5.0
+    assert np.isnan(s.max_acceleration(12.5, 0.5, 75e3, mode="ram"))
+    assert list(s.mode(12.5, np.array([1.0, 2.0, 0.5 * (2.0 + top), top, top + 0.01]), 0.5,
+                       75e3)) == ["scram", "scram", "ram", "ram", ""]
+    M, a, f, q = random_points(s, n=500, seed=3)
+    assert np.array_equal(s.mode(M, a, f, q) != "", s.feasible(M, a, f, q))
+
+
 def test_trimmed_points_without_a_mode_are_feasible_but_scram_only_needs_modes():
     ds = synthetic_map(mode=lambda M, a, f, q: np.full(M.shape, ""))
     assert Surrogate.from_map(ds).modes == ()
