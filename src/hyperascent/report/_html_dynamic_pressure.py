@@ -122,6 +122,7 @@ def dynamic_pressure_section(runs, *, free_paths=None, vehicle_name: str | None 
     from hyperascent.report.ascent_figures import (
         plot_ascent_comparison,
         plot_fuel_against_dynamic_pressure,
+        plot_schedules_and_mode_boundary,
         ram_to_scram_mach,
     )
 
@@ -187,4 +188,9 @@ def dynamic_pressure_section(runs, *, free_paths=None, vehicle_name: str | None 
                         f"The best constant q beside {which}: "
                         "cumulative fuel, fuel mass flow in time and the integrand of "
                         "Eq. (14) (cf. the paper's Fig. 18).", dpi)]
+    if surrogate is not None and surrogate.modes:
+        parts.append(figure_tag(plot_schedules_and_mode_boundary(labelled, surrogate),
+                                "The same two ascents: a(M) between the largest trimmed a "
+                                "and the ram–scram boundary, ram nodes filled, scram nodes "
+                                "open (cf. the paper's Fig. 16).", dpi))
     return "".join(parts)

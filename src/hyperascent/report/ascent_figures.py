@@ -6,7 +6,9 @@ and published values beside them (Fig. 17); :func:`plot_ascent_comparison`
 draws two or more ascents side by side: the cumulative fuel against Mach
 number, the fuel mass flow against time, and the integrand of Eq. (14),
 mdot_f / a, against Mach number (Fig. 18 a-c), with the ram-to-scram
-transition of each marked when its modes are given.
+transition of each marked when its modes are given;
+:func:`plot_schedules_and_mode_boundary` draws each ascent's a(M) between
+its envelope and its ram-scram boundary (Fig. 16).
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 __all__ = ["plot_ascent_comparison", "plot_fuel_against_dynamic_pressure",
-           "ram_to_scram_mach"]
+           "plot_schedules_and_mode_boundary", "ram_to_scram_mach"]
 
 
 def ram_to_scram_mach(mach, modes) -> float:
@@ -160,4 +162,56 @@ def plot_ascent_comparison(runs, *, modes: Mapping[str, Sequence[str]] | None = 
         title += " (triangles: first node in scram mode after ram)"
     figure.suptitle(title)
     figure.legend(loc="outside right upper", fontsize=8, title="fuel used")
+    return figure
+
+
+def plot_schedules_and_mode_boundary(runs, surrogate, figsize=None) -> Figure:
+    """Draw each ascent's a(M) with the envelope and the ram-scram boundary it flies in (Fig. 16).
+
+    Parameters
+    ----------
+    runs : sequence of MethodRun
+        The ascents, one panel each; those without a trajectory are left out.
+    surrogate : Surrogate
+        The fitted map the ascents were optimised on, with engine modes.
+    figsize : tuple of float, optional
+        Figure size [in]; default 5.5 in wide per panel.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Per ascent: a [m/s^2] against Mach number; the largest trimmed a in
+        any mode (solid grey) and in scram mode (dashed: above it the engine
+        is ram, the paper's transition line), both at the path's own q and
+        fuel fraction at each node, and the ram (filled) and scram (open)
+        nodes of the path.
+    """
+    drawn = [r for r in runs if r.trajectory is not None]
+    figure = Figure(figsize=figsize or (5.5 * max(len(drawn), 1), 4.4), layout="constrained")
+    panels = np.atleast_1d(figure.subplots(1, max(len(drawn), 1)))
+    for axes, run in zip(panels, drawn, strict=False):
+        t = run.trajectory
+        q = np.broadcast_to(np.asarray(t.dynamic_pressure, dtype=float), np.shape(t.mach))
+        top = surrogate.max_acceleration(t.mach, t.fuel_fraction, q)
+        axes.plot(t.mach, top, color="0.45", linewidth=1.2, label="largest trimmed a")
+        if "scram" in surrogate.modes:
+            scram = surrogate.max_acceleration(t.mach, t.fuel_fraction, q, mode="scram")
+            axes.plot(t.mach, scram, color="0.45", linestyle="--", linewidth=1.2,
+                      label="largest a in scram mode (ram above)")
+        axes.plot(t.mach, t.acceleration, color="C0", linewidth=2.0,
+                  label=f"{run.label}: {t.fuel_used:.1f} kg")
+        if surrogate.modes:
+            modes = np.asarray(surrogate.mode(t.mach, t.acceleration, t.fuel_fraction, q))
+            for mode, face in (("ram", "C0"), ("scram", "white")):
+                at = modes == mode
+                if np.any(at):
+                    axes.plot(np.asarray(t.mach)[at], np.asarray(t.acceleration)[at],
+                              linestyle="", marker="o", markersize=5, color="C0",
+                              markerfacecolor=face, label=f"{mode} nodes")
+        axes.set_xlabel("Mach number [-]")
+        axes.set_ylabel("acceleration a [m/s^2]")
+        axes.set_title(run.label)
+        axes.grid(True, color="0.9")
+        axes.legend(fontsize=8)
+    figure.suptitle("acceleration schedules, envelope and ram-scram boundary")
     return figure

@@ -21,6 +21,7 @@ from hyperascent.report._html_dynamic_pressure import (
 from hyperascent.report.ascent_figures import (
     plot_ascent_comparison,
     plot_fuel_against_dynamic_pressure,
+    plot_schedules_and_mode_boundary,
     ram_to_scram_mach,
 )
 from hyperascent.report.html import run_fixed_ends, run_free_altitude, run_study
@@ -123,6 +124,24 @@ def test_the_integrand_panel_integrates_to_the_fuel_used(study):
         np.testing.assert_array_equal(in_time.get_lines()[k].get_xdata(), t.time)
 
 
+def test_each_schedule_is_drawn_within_its_envelope_and_boundary(study):
+    """Fig. 16: a(M) of each ascent under the envelope at its own q and fuel (scram-only map:
+    the scram boundary is the envelope, every node is scram)."""
+    surrogate, runs = study
+    best = best_by_pressure(runs)[:2]
+    figure = plot_schedules_and_mode_boundary(best, surrogate)
+    assert len(figure.axes) == 2
+    for axes, run in zip(figure.axes, best, strict=True):
+        t = run.trajectory
+        top, scram, path, scram_nodes = axes.get_lines()
+        np.testing.assert_array_equal(path.get_ydata(), t.acceleration)
+        np.testing.assert_allclose(top.get_ydata(), surrogate.max_acceleration(
+            t.mach, t.fuel_fraction, run.dynamic_pressure), rtol=1e-12)
+        np.testing.assert_array_equal(scram.get_ydata(), top.get_ydata())
+        assert np.all(t.acceleration <= top.get_ydata() * (1 + 1e-9))
+        assert len(scram_nodes.get_xdata()) == t.nodes
+
+
 def test_ends_fixed_at_the_top_cost_no_less_than_ends_free(study):
     surrogate, _ = study
     free, constant, message = run_free_altitude(surrogate, mach=(4.5, 7.0),
@@ -149,7 +168,7 @@ def test_the_section_sets_the_papers_max1b_values_beside_ours(study):
     assert [row[2] for row in rows] == [f"{r.fuel_used:.1f}" for r in best]
     assert sum(row[4] == "+0.0 %" for row in rows) >= 1  # the best q against itself
     assert all(row[5] == "none" for row in rows)  # the closed-form map is scram only
-    assert page.images == 2
+    assert page.images == 3
 
 
 def test_the_section_leaves_the_paper_out_for_another_case(study):
