@@ -141,31 +141,26 @@ def dynamic_pressure_section(runs, *, free_paths=None, vehicle_name: str | None 
         header.append("ram → scram at Mach")
     if published:
         header.append("paper [kg]")
-    rows = []
-    for run in best:
-        t = run.trajectory
-        row = [f"{run.dynamic_pressure / 1e3:g}", run.label, (number(t.fuel_used), "num"),
-               (number(t.total_time), "num"),
-               f"{100.0 * (t.fuel_used / least - 1.0):+.1f} %"]
+    def row(where, what, trajectory, node_mode, paper):
+        cells = [where, what, (number(trajectory.fuel_used), "num"),
+                 (number(trajectory.total_time), "num"),
+                 f"{100.0 * (trajectory.fuel_used / least - 1.0):+.1f} %"]
         if surrogate is not None:
-            switch = ram_to_scram_mach(t.mach, modes[run.dynamic_pressure])
-            row.append(number(switch, 2) if math.isfinite(switch) else "none")
+            switch = ram_to_scram_mach(trajectory.mach, node_mode)
+            cells.append(number(switch, 2) if math.isfinite(switch) else "none")
         if published:
-            value = published["constant"].get(run.dynamic_pressure)
-            row.append("" if value is None else f"{value:g}")
-        rows.append(row)
+            cells.append("" if paper is None else f"{paper:g}")
+        return cells
+
+    rows = [row(f"{r.dynamic_pressure / 1e3:g}", r.label, r.trajectory,
+                modes.get(r.dynamic_pressure),
+                published["constant"].get(r.dynamic_pressure) if published else None)
+            for r in best]
     for label, path in free_paths.items():
         q = np.asarray(path.dynamic_pressure, dtype=float)
-        row = [f"{q.min() / 1e3:.0f}–{q.max() / 1e3:.0f}", f"free altitude {label}",
-               (number(path.fuel_used), "num"), (number(path.total_time), "num"),
-               f"{100.0 * (path.fuel_used / least - 1.0):+.1f} %"]
-        if surrogate is not None:
-            switch = ram_to_scram_mach(path.mach, node_modes(surrogate, path))
-            row.append(number(switch, 2) if math.isfinite(switch) else "none")
-        if published:
-            value = published["free"].get(label)
-            row.append("" if value is None else f"{value:g}")
-        rows.append(row)
+        rows.append(row(f"{q.min() / 1e3:.0f}–{q.max() / 1e3:.0f}", f"free altitude {label}",
+                        path, None if surrogate is None else node_modes(surrogate, path),
+                        published["free"].get(label) if published else None))
     words = ("The least fuel of the optimisers at each constant dynamic pressure of the map "
              "(the paper's Fig. 17), and the free-altitude paths beside them. Against the "
              "best: the change from the least fuel at constant q.")
