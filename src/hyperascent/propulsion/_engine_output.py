@@ -12,13 +12,14 @@ the Heiser & Pratt control volume neglects). The two sidewalls are one more
 surface, ``"isolator and combustor sidewalls"``, with their friction only
 (their pressure forces cancel).
 
-Ram-mode isolator profile. The one-dimensional mean of a shock train is not
-resolved: the profiles hold station 2 up to the start of the train and ramp
-linearly to the isolator exit state over the train length of the
-Waltrup & Billig (1973) correlation (:func:`~.isolator.shock_train_length`,
-momentum thickness of the Van Driest II plate from the nose at station 2, D the
-isolator height). A train longer than the isolator starts at station 2 and
-the reason says so.
+Ram-mode isolator profile. Ahead of the shock train the profile is the
+attached flow with its wall friction (:mod:`._isolator_lead_in`); the
+one-dimensional mean of the train itself is not resolved: the profiles ramp
+linearly from the state at its leading edge to the isolator exit state over the
+train length of the Waltrup & Billig (1973) correlation
+(:func:`~.isolator.shock_train_length`, momentum thickness of the Van Driest II
+plate there, D the isolator height), without shear. A train longer than the
+isolator starts at station 2 and the reason says so.
 """
 
 from __future__ import annotations
@@ -28,9 +29,7 @@ import time
 
 import numpy as np
 
-from hyperascent.gas.friction import momentum_thickness
 from hyperascent.gas.thermo import ThermallyPerfectGas
-from hyperascent.propulsion.isolator import shock_train_length
 from hyperascent.propulsion.surfaces import SurfaceForce, sum_surfaces, wall_force
 from hyperascent.propulsion.waves.states import FlowState
 
@@ -64,25 +63,25 @@ def _profile_arrays(segments):
 
 
 def _isolator_ramp(context, outcome, runner):
-    """Profile points of the ram-mode isolator (module docstring), a note and the train length."""
-    iso = outcome.isolator
-    fp, walls = context["flowpath"], context["walls"]
-    x2, s3 = context["x2"], context["x2"] - fp.stations[3]
-    gas = context["closure"].gas
-    gas.TP = iso.temperature_2, iso.pressure_2
-    mu = 1.458e-6 * iso.temperature_2**1.5 / (iso.temperature_2 + 110.4)
-    unit = iso.density_2 * iso.velocity_2 / mu
-    running = float(walls.running_lengths(x2)[0]) if walls is not None else -x2
-    theta = float(momentum_thickness(running, unit, iso.mach_2, iso.temperature_2))
-    height = float(fp.duct_height(x2))
-    length = shock_train_length(iso.mach_2, iso.pressure_ratio, theta, theta * unit, height)
+    """Profile points of the ram-mode shock train (module docstring), a note and its length.
+
+    The train runs from its leading edge s_t (the end of the attached flow ahead
+    of it, :mod:`._isolator_lead_in`) to station 3; the points lie strictly
+    between the two, on the profile grid.
+    """
+    train = outcome.train
+    iso = train.isolator
+    fp = context["flowpath"]
+    s3 = context["x2"] - fp.stations[3]
+    s_start, length = train.distance, train.length
     note = f"shock train {length:.3g} m (Waltrup-Billig)"
     if length > s3:
         note += f", longer than the isolator ({s3:.3g} m): it would stand in the inlet"
-    s_start = max(s3 - length, 0.0)
-    s = np.unique(np.concatenate([[0.0], runner.grid[runner.grid < s3], [s_start]]))
-    t = np.clip((s - s_start) / max(s3 - s_start, 1e-12), 0.0, 1.0)
-    A = float(context["area"](0.0)[0])
+    s = runner.grid[(runner.grid > s_start) & (runner.grid < s3)]
+    if s_start <= 0.0:
+        s = np.concatenate([[0.0], s])
+    t = (s - s_start) / max(s3 - s_start, 1e-12)
+    A = float(context["area"](s_start)[0])
     two = {"mach": iso.mach_2, "pressure": iso.pressure_2, "temperature": iso.temperature_2,
            "velocity": iso.velocity_2, "density": iso.density_2, "area": A}
     three = {"mach": iso.mach_3, "pressure": iso.pressure_3, "temperature": iso.temperature_3,
@@ -91,6 +90,24 @@ def _isolator_ramp(context, outcome, runner):
     arrays = {k: (1.0 - t) * two[k] + t * three[k] for k in two}
     arrays["distance"] = s
     return arrays, note, length
+
+
+def _insert(arrays, ramp):
+    """Insert the shock train's points into the segments' profile arrays, in s order."""
+    n = len(ramp["distance"])
+    if n == 0:
+        return arrays
+    at = int(np.searchsorted(arrays["distance"], ramp["distance"][0]))
+    before = max(at - 1, 0)
+    fill = {"mass_fractions": np.tile(arrays["mass_fractions"][before], (n, 1)),
+            "mass_flow": np.full(n, arrays["mass_flow"][before]),
+            "total_enthalpy": np.full(n, arrays["total_enthalpy"][before]),
+            "shear_on": np.zeros(n, bool)}
+    out = {}
+    for k, v in arrays.items():
+        extra = ramp[k] if k in ramp else fill[k]
+        out[k] = np.concatenate([v[:at], extra, v[at:]])
+    return out
 
 
 def _wall_pieces(x_wall, z_wall, xa, xb, x_profile):
@@ -166,19 +183,9 @@ def assemble(context, status, reason, segments, outcome, iterations, runner):
     feasible = status in ("scram", "ram")
     arrays = _profile_arrays(segments) if segments else None
     iso_arrays, note, train = None, "", math.nan
-    if outcome is not None and outcome.isolator is not None and arrays is not None:
+    if outcome is not None and outcome.train is not None and arrays is not None:
         iso_arrays, note, train = _isolator_ramp(context, outcome, runner)
-        n_iso = len(iso_arrays["distance"])
-        for k in ("mach", "pressure", "temperature", "velocity", "density", "area"):
-            arrays[k] = np.concatenate([iso_arrays[k], arrays[k]])
-        arrays["distance"] = np.concatenate([iso_arrays["distance"], arrays["distance"]])
-        Y0 = arrays["mass_fractions"][0]
-        arrays["mass_fractions"] = np.concatenate([np.tile(Y0, (n_iso, 1)),
-                                                   arrays["mass_fractions"]])
-        m0, h0 = arrays["mass_flow"][0], arrays["total_enthalpy"][0]
-        arrays["mass_flow"] = np.concatenate([np.full(n_iso, m0), arrays["mass_flow"]])
-        arrays["total_enthalpy"] = np.concatenate([np.full(n_iso, h0), arrays["total_enthalpy"]])
-        arrays["shear_on"] = np.concatenate([np.zeros(n_iso, bool), arrays["shear_on"]])
+        arrays = _insert(arrays, iso_arrays)
     profiles, surfaces, states = None, {}, {}
     st = fp.stations
     if arrays is not None:
@@ -233,8 +240,8 @@ def assemble(context, status, reason, segments, outcome, iterations, runner):
 
     i_o2 = species.index("O2")
     ratio = 1.0
-    if outcome is not None and outcome.isolator is not None:
-        ratio = outcome.isolator.pressure_ratio
+    if outcome is not None and outcome.isolator is not None:  # p3 over station 2's p
+        ratio = outcome.isolator.pressure_3 / context["pressure_2"]
     mode = status if status in ("scram", "ram", "unstart") else "none"
     if note:
         reason = f"{reason} ({note})"

@@ -9,7 +9,14 @@ AIAA 1994, the dual-mode isolator-combustor analysis). For a trial combustor-
 entrance core Mach number M3 (subsonic, between the normal-shock value M3,ns
 and 1) the isolator's shock train (:func:`~.isolator.isolator_exit_state`)
 delivers p3, T3, u3 and a core of area A3c = (A3c/A) A < A beside a separated
-region that carries no mass at the same pressure. In the combustor:
+region that carries no mass at the same pressure.
+
+0. *Ahead of the train.* The train stands at the isolator's downstream end with
+   its Waltrup & Billig length; ahead of it the flow is attached, with wall
+   friction, and the control volume starts from that state
+   (:mod:`._isolator_lead_in`). A vanishing train is the scram-mode isolator.
+
+In the combustor:
 
 1. *Separated phase.* A separated region cannot sustain a pressure gradient,
    so the core burns at constant pressure p3 (``constant_pressure=True``: the
@@ -73,7 +80,7 @@ import numpy as np
 
 from hyperascent.errors import HyperAscentError, InputError
 from hyperascent.propulsion.combustor import DuctInlet, DuctSolution, integrate_duct
-from hyperascent.propulsion.isolator import isolator_exit_state, isolator_limit
+from hyperascent.propulsion.isolator import isolator_limit
 
 __all__ = ["SONIC_MARGIN", "Segment", "SegmentRunner", "shoot_ram"]
 
@@ -124,6 +131,7 @@ class RamOutcome:
     slopes: tuple = (math.nan, math.nan)
     supersonic: bool = False  # reached station 5 supersonic without choking
     subsonic_choke: bool = False  # choked while subsonic (a sonic passage's "M3 too high")
+    train: object = None  # where the shock train starts (_isolator_lead_in.TrainStart)
 
 
 class SegmentRunner:
@@ -188,10 +196,14 @@ class SegmentRunner:
         return sol
 
 
-def _trial(runner: SegmentRunner, air_tp, state2, Y_air, s3, s5, M3, duct_mass_flow):
-    """One ram-mode trial at core Mach number M3 (module docstring, steps 1-2)."""
-    iso = isolator_exit_state(air_tp, state2.mach, state2.temperature, state2.pressure, M3)
-    out = RamOutcome(mach_3=M3, isolator=iso)
+def _trial(runner: SegmentRunner, lead_in, Y_air, s3, s5, M3, duct_mass_flow):
+    """One ram-mode trial at core Mach number M3 (module docstring, steps 0-2)."""
+    train = lead_in.train(M3)
+    iso = train.isolator
+    out = RamOutcome(mach_3=M3, isolator=iso, train=train)
+    ahead = lead_in.cut(train.distance)
+    if ahead is not None:
+        out.segments.append(Segment(ahead, "attached", runner.friction))
     runner.prepare(iso.temperature_3, iso.pressure_3, iso.velocity_3, Y_air)
     A3 = float(runner.area(s3)[0])
     inlet = DuctInlet(iso.temperature_3, iso.pressure_3, iso.velocity_3, Y_air)
@@ -355,10 +367,11 @@ def _cross_sonic(runner: SegmentRunner, out: RamOutcome, s5: float) -> RamOutcom
     return out
 
 
-def _supersonic_core(trial, mach_2: float):
+def _supersonic_core(trial, mach_top: float):
     """Weakest shock train with a supersonic core that burns the fuel without choking.
 
-    Trials M3 from just below M2 down to 1 + 2 ``SONIC_MARGIN`` (module docstring,
+    Trials M3 from just below ``mach_top`` (the attached isolator flow's Mach
+    number at station 3) down to 1 + 2 ``SONIC_MARGIN`` (module docstring,
     dual-mode scram). As the train strengthens (M3 falls) a trial chokes, then
     reaches station 5 supersonic, then stays subsonic: the supersonic cores form a
     window of M3. A scan step that goes straight from a choking trial to a subsonic
@@ -366,7 +379,7 @@ def _supersonic_core(trial, mach_2: float):
     trial lands in it or the bracket is narrower than ``WINDOW_TOLERANCE`` (no window).
     Returns (RamOutcome or None, the trials run).
     """
-    top, bottom = mach_2 * (1.0 - 1e-3), 1.0 + 2.0 * SONIC_MARGIN
+    top, bottom = mach_top * (1.0 - 1e-3), 1.0 + 2.0 * SONIC_MARGIN
     tried = []
     if top <= bottom:
         return None, tried
@@ -413,7 +426,8 @@ def _supersonic_core(trial, mach_2: float):
 
 def _dual_mode(outcome: RamOutcome) -> RamOutcome:
     outcome.reason = (f"ram mode (dual-mode, supersonic core): a shock train to M3 = "
-                      f"{outcome.mach_3:.6g} (p3/p2 = {outcome.isolator.pressure_ratio:.4g}) "
+                      f"{outcome.mach_3:.6g} (p3 over p at its start = "
+                      f"{outcome.isolator.pressure_ratio:.4g}) "
                       f"lets the core burn at "
                       f"constant pressure; supersonic from station 3 to 5 (M5 = "
                       f"{outcome.segments[-1].solution.mach[-1]:.4g})")
@@ -421,9 +435,11 @@ def _dual_mode(outcome: RamOutcome) -> RamOutcome:
 
 
 def shoot_ram(runner: SegmentRunner, air_tp, state2, Y_air, s3: float, s5: float,
-              duct_mass_flow: float):
+              duct_mass_flow: float, lead_in):
     """Shooting on M3 (module docstring). Returns (status, RamOutcome, iterations).
 
+    ``lead_in`` (:class:`~._isolator_lead_in.IsolatorLeadIn`) is the attached
+    isolator flow ahead of the shock train, where each trial's train starts.
     status is ``"ram"`` (converged: a supersonic core behind the weakest shock
     train that does not choke, or a smooth sonic passage and supersonic to 5),
     ``"unstart"`` (M3,ns chokes), or ``"infeasible"`` (no sonic passage).
@@ -435,10 +451,11 @@ def shoot_ram(runner: SegmentRunner, air_tp, state2, Y_air, s3: float, s5: float
                                f"enough for ram mode")
 
     def trial(M3):
-        return _trial(runner, air_tp, state2, Y_air, s3, s5, M3, duct_mass_flow)
+        return _trial(runner, lead_in, Y_air, s3, s5, M3, duct_mass_flow)
 
-    # the weakest train first: a supersonic core behind a shock train (dual-mode scram)
-    dual, tried = _supersonic_core(trial, state2.mach)
+    # the weakest train first: a supersonic core behind a shock train (dual-mode scram),
+    # weaker than the attached isolator flow at station 3 (friction slows it from M2)
+    dual, tried = _supersonic_core(trial, lead_in.exit_mach)
     iterations = len(tried)
     if dual is not None:
         return "ram", _dual_mode(dual), iterations

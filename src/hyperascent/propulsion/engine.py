@@ -55,6 +55,7 @@ from hyperascent.propulsion._engine_ram import (
     SegmentRunner,
     shoot_ram,
 )
+from hyperascent.propulsion._isolator_lead_in import IsolatorLeadIn, waltrup_billig_length
 from hyperascent.propulsion.combustor import (
     DuctInlet,
     MassAddition,
@@ -474,6 +475,7 @@ def solve_engine(
         "reference_pressure": p_ref, "fuel_mass_flow": fuel_ratio * mdot_air,
         "air_mass_flow": mdot_air, "equivalence_ratio": ER, "mismatch": mismatch,
         "species": tuple(gas.species_names), "mechanism": mechanism, "start": start,
+        "pressure_2": station_2.pressure,
     }
     segments, reason, iterations = [], "", 0
     status = "none"
@@ -519,8 +521,18 @@ def solve_engine(
             dc.set_ignition(-math.inf if anchored else dc.ignition_point(s_grid, u, p, T))
 
     runner.prepare = prepare
+    # the attached, fuel-free isolator flow ahead of the shock train: the scram pass's
+    # if it ran past station 3, else integrated here
+    if segments and segments[0].solution.distance[-1] >= s3 - 1e-12:
+        ahead = segments[0].solution
+    else:
+        dc.clear_mixing()
+        ahead = runner.run(DuctInlet(station_2.temperature, station_2.pressure, u2, Y_air),
+                           0.0, s3, margin=SUPERSONIC_MARGIN)
+    lead_in = IsolatorLeadIn(ahead, s3, air_tp, waltrup_billig_length(flowpath, walls, x2))
     try:
-        status, outcome, n = shoot_ram(runner, air_tp, station_2, Y_air, s3, s5, duct_mdot)
+        status, outcome, n = shoot_ram(runner, air_tp, station_2, Y_air, s3, s5, duct_mdot,
+                                       lead_in)
     except HyperAscentError as error:  # no subsonic isolator exit to shoot on
         reason = f"{scram_reason}; ram mode: {error}" if scram_reason else f"ram mode: {error}"
         return assemble(context, "none", reason, segments if mode == "auto" else [], None,

@@ -92,7 +92,10 @@ def test_a_weak_shock_train_carries_the_fuel_just_past_the_scram_limit(flowpath,
     """ER 0.55 at M2 = 3: scram chokes; a supersonic core behind a weak train burns it.
 
     The core burns at constant pressure while separated, fills the duct, and stays
-    supersonic to station 5 (measured: M3 = 2.997, p3/p2 = 1.005, eta_c 0.983).
+    supersonic to station 5 (measured: M3 = 1.913, p3/p2 = 3.42, eta_c 0.984; before
+    session 10 the train started from station 2 without the isolator's friction and
+    a weaker one, M3 = 2.997, p3/p2 = 1.005, was enough: faster than the attached
+    flow's M = 2.865 at station 3).
     """
     assert not solve(flowpath, table, 3.0, 900.0, 70e3, 0.55, mode="scram").feasible
     res = solve(flowpath, table, 3.0, 900.0, 70e3, 0.55)
@@ -126,6 +129,30 @@ def test_no_ram_band_with_the_heat_released_at_constant_area(flowpath, table):
                         tolerance=0.02, table=table)
     assert 0.3 < b.scram_limit < b.unstart_limit
     assert b.unstart_limit - b.scram_limit < 0.15
+
+
+def test_the_weakest_train_keeps_the_scram_isolator_and_its_friction(table):
+    """Just past MAX-1B's scram limit (Mach 4.5: ER 0.215 scram, 0.23 ram) the isolator is
+    the scram one, attached and with its wall friction, ahead of a vanishing train.
+
+    The fuel is injected downstream of station 3, so the isolator flow does not
+    depend on ER. Until session 10 the ram-mode control volume started at station
+    2 without friction and the isolator carried no shear in ram mode (measured:
+    1.7 kN of friction missing here, part of a 2.7 kN thrust step at the handover).
+    """
+    flowpath, _, scram = solve_ram_layout(table, 4.5, 0.215)
+    _, _, ram = solve_ram_layout(table, 4.5, 0.23)
+    assert scram.mode == "scram" and ram.mode == "ram" and "supersonic core" in ram.reason
+    friction_scram = scram.surfaces["isolator"].force_b[0]
+    friction_ram = ram.surfaces["isolator"].force_b[0]
+    assert friction_scram < 0.0 and friction_ram == pytest.approx(friction_scram, rel=1e-3)
+    assert ram.shock_train_length < 0.01 * ram.isolator_length
+    assert ram.mach_3 == pytest.approx(scram.states[3].mach, rel=2e-3)
+    assert ram.mach_3 < scram.states[3].mach  # a train, however weak, decelerates the flow
+    prof = ram.profiles
+    x2, x3 = flowpath.stations[2], flowpath.stations[3]
+    ahead = (prof.x_b < x2) & (prof.x_b > x3 + ram.shock_train_length)
+    assert np.count_nonzero(ahead) > 3 and np.all(prof.shear_body[ahead] > 0.0)
 
 
 @pytest.mark.slow
