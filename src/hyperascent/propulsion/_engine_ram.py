@@ -67,8 +67,10 @@ again), there is no steady solution ("none").
 
 Limitation: the separated core keeps its pressure and area until it fills the
 duct, also in a diverging section upstream of the injectors, where a real core
-would re-expand; with the injectors in the constant-area section (the presets)
-the core fills the duct within centimetres of them.
+would re-expand; with the injectors in the constant-area section (MAX-1A) the
+core fills the duct within centimetres of them, with MAX-1B's 1.2 m into the
+divergence even a vanishing train keeps a separated region there (docs/engine.md,
+Limitations: the rest of the thrust step at the scram-to-ram handover).
 """
 
 from __future__ import annotations
