@@ -7,10 +7,10 @@ MAX-1B's Mach 4.5 -> 7 at 55, 75 and 100 kPa: fit and optimisers take seconds.
 from __future__ import annotations
 
 import math
-from html.parser import HTMLParser
 
 import numpy as np
 import pytest
+from test_report_html import parse  # the page parser of the report tests (same folder)
 
 from hyperascent.bench.trajectory import closed_form_map
 from hyperascent.report._html_dynamic_pressure import (
@@ -40,43 +40,11 @@ def study():
     return surrogate, runs
 
 
-class _Tables(HTMLParser):
-    """The cell texts of each table with an id, and the image count."""
-
-    def __init__(self):
-        super().__init__(convert_charrefs=True)
-        self.tables, self.images = {}, 0
-        self._table = self._row = self._cell = None
-
-    def handle_starttag(self, tag, attrs):
-        attrs = dict(attrs)
-        if tag == "img":
-            self.images += 1
-        if tag == "table":
-            self._table = self.tables.setdefault(attrs.get("id"), [])
-        elif tag == "tr" and self._table is not None:
-            self._row = []
-            self._table.append(self._row)
-        elif tag in ("td", "th") and self._row is not None:
-            self._cell = []
-
-    def handle_endtag(self, tag):
-        if tag in ("td", "th") and self._cell is not None:
-            self._row.append("".join(self._cell).strip())
-            self._cell = None
-        elif tag == "table":
-            self._table = None
-
-    def handle_data(self, data):
-        if self._cell is not None:
-            self._cell.append(data)
-
-
-def _tables(text: str) -> _Tables:
-    parser = _Tables()
-    parser.feed(text)
-    parser.close()
-    return parser
+def _tables(text: str, tmp_path):
+    """Parse an HTML fragment with the report tests' page parser."""
+    path = tmp_path / "section.html"
+    path.write_text(text, encoding="utf-8")
+    return parse(path)
 
 
 @pytest.mark.parametrize(("modes", "expected"), [
@@ -156,10 +124,10 @@ def test_ends_fixed_at_the_top_cost_no_less_than_ends_free(study):
     assert all(free.fuel_used <= r.fuel_used * (1 + 1e-6) for r in constant)
 
 
-def test_the_section_sets_the_papers_max1b_values_beside_ours(study):
+def test_the_section_sets_the_papers_max1b_values_beside_ours(study, tmp_path):
     surrogate, runs = study
     text = dynamic_pressure_section(runs, vehicle_name="MAX-1B", surrogate=surrogate)
-    page = _tables(text)
+    page = _tables(text, tmp_path)
     header, *rows = page.tables["fuel-against-q"]
     assert header[-1] == "paper [kg]" and "ram → scram at Mach" in header
     assert [row[0] for row in rows] == ["55", "75", "100"]
@@ -168,12 +136,12 @@ def test_the_section_sets_the_papers_max1b_values_beside_ours(study):
     assert [row[2] for row in rows] == [f"{r.fuel_used:.1f}" for r in best]
     assert sum(row[4] == "+0.0 %" for row in rows) >= 1  # the best q against itself
     assert all(row[5] == "none" for row in rows)  # the closed-form map is scram only
-    assert page.images == 3
+    assert len(page.images) == 3 and page.errors == []
 
 
-def test_the_section_leaves_the_paper_out_for_another_case(study):
+def test_the_section_leaves_the_paper_out_for_another_case(study, tmp_path):
     _, runs = study
-    page = _tables(dynamic_pressure_section(runs, vehicle_name="MAX-1A"))
+    page = _tables(dynamic_pressure_section(runs, vehicle_name="MAX-1A"), tmp_path)
     header = page.tables["fuel-against-q"][0]
     assert "paper [kg]" not in header and "ram → scram at Mach" not in header
 
