@@ -5,8 +5,12 @@ ram-scram transition and finds: a lower dynamic pressure keeps the engine in ram
 mode to a higher Mach number; the best constant q is below 100 kPa (55 kPa);
 free altitude beats every constant q, also with both ends held at 100 kPa. This
 map (q = 50, 75, 100 kPa x Mach 4.5:7:6 x a 0:4:5 x fuel 0.3, 0.5, both engine
-modes) lets us check those findings with the numbers docs/studies.md quotes
-(26 nodes evenly spaced in Mach number, tanks half full at Mach 4.5).
+modes; rebuilt in session 10 with the ram-mode isolator's friction) lets us
+check those findings with the numbers docs/studies.md quotes (26 nodes evenly
+spaced in Mach number, tanks half full at Mach 4.5). On it the best constant q
+is below 100 kPa at a constant 1 or 2 m/s^2 but not on the envelope, where
+100 kPa burns 0.9 % less than 75 kPa: at 75 kPa the optimum rides the map's
+top (a = 4 m/s^2) from Mach 5.5 on, so that comparison waits for a taller map.
 """
 
 from __future__ import annotations
@@ -25,8 +29,8 @@ MAP = Path(__file__).resolve().parents[3] / "examples" / "data" / "max1b_q50-100
 NODES = 26
 FUEL = 0.5
 #: Constant-q optima [kg] and the free-altitude paths A and B [kg] (docs/studies.md).
-QUOTED_CONSTANT_Q = {50e3: 2547.0, 75e3: 2156.1, 100e3: 2220.0}
-QUOTED_FREE = (2091.3, 2091.3)
+QUOTED_CONSTANT_Q = {50e3: 2579.3, 75e3: 2145.9, 100e3: 2127.0}
+QUOTED_FREE = (2070.2, 2070.2)
 
 
 @pytest.fixture(scope="module")
@@ -59,18 +63,23 @@ def test_a_lower_dynamic_pressure_keeps_ram_mode_to_a_higher_mach_number():
     assert last_ram[50e3] > last_ram[75e3] >= last_ram[100e3]
 
 
-def test_constant_q_optima_agree_and_the_best_constant_q_is_below_100_kpa(surrogate):
-    fuel = {}
+def test_constant_q_optima_agree_and_a_constant_acceleration_is_best_below_100_kpa(surrogate):
+    fuel, constant = {}, {1.0: {}, 2.0: {}}
     for q in (50e3, 75e3, 100e3):
         best = run(surrogate, q, "direct")
         for method in ("sequential", "dynamic_programming"):
             assert run(surrogate, q, method).fuel_used == pytest.approx(best.fuel_used, rel=1e-3)
         assert best.fuel_used <= run(surrogate, q, "max_acceleration").fuel_used * (1 + 1e-9)
+        for a in constant:
+            constant[a][q] = run(surrogate, q, "constant", acceleration=a).fuel_used
         # lower constant accelerations cost much more (the paper's Table 2 and Fig. 17)
-        assert run(surrogate, q, "constant", acceleration=1.0).fuel_used > 1.3 * best.fuel_used
+        assert constant[1.0][q] > 1.3 * best.fuel_used
         fuel[q] = best.fuel_used
     assert fuel == pytest.approx(QUOTED_CONSTANT_Q, abs=0.5)
-    assert min(fuel, key=fuel.get) < 100e3
+    for by_q in constant.values():  # ram mode at the lower q pays at a given acceleration
+        assert min(by_q, key=by_q.get) < 100e3
+    # on the envelope 100 kPa and 75 kPa are within 1 % (the map's top binds at 75 kPa)
+    assert fuel[100e3] == pytest.approx(fuel[75e3], rel=0.01)
 
 
 def test_free_altitude_beats_every_constant_q_with_ends_free_or_fixed(surrogate):
