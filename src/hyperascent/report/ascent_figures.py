@@ -38,14 +38,19 @@ def ram_to_scram_mach(mach, modes) -> float:
     float
         The node's Mach number; NaN if the path never goes from ram to scram.
     """
-    mach = np.asarray(mach, dtype=float)
+    at = _ram_to_scram_node(modes)
+    return float("nan") if at is None else float(np.asarray(mach, dtype=float)[at])
+
+
+def _ram_to_scram_node(modes) -> int | None:
+    """Index of the first scram node after a ram one, None if there is none."""
     seen_ram = False
-    for m, mode in zip(mach, modes, strict=True):
+    for i, mode in enumerate(modes):
         if mode == "ram":
             seen_ram = True
         elif mode == "scram" and seen_ram:
-            return float(m)
-    return float("nan")
+            return i
+    return None
 
 
 def plot_fuel_against_dynamic_pressure(runs, *, free_paths: Mapping | None = None,
@@ -139,12 +144,11 @@ def plot_ascent_comparison(runs, *, modes: Mapping[str, Sequence[str]] | None = 
         node_modes = None if modes is None else modes.get(run.label)
         if node_modes is None:
             continue
-        switch = ram_to_scram_mach(t.mach, node_modes)
-        if np.isfinite(switch):
-            at = int(np.flatnonzero(np.asarray(t.mach) == switch)[0])
-            for axes, x, y in ((cumulative, switch, t.cumulative_fuel[at]),
+        at = _ram_to_scram_node(node_modes)
+        if at is not None:
+            for axes, x, y in ((cumulative, t.mach[at], t.cumulative_fuel[at]),
                                (in_time, t.time[at], t.fuel_mass_flow[at]),
-                               (integrand, switch, per_speed[at])):
+                               (integrand, t.mach[at], per_speed[at])):
                 axes.plot(x, y, color=colour, marker="v", markersize=9, linestyle="")
     cumulative.set_xlabel("Mach number [-]")
     cumulative.set_ylabel("fuel burnt since the start [kg]")
