@@ -40,6 +40,19 @@ def _dest(option: str) -> str:
     return option.lstrip("-").replace("-", "_")
 
 
+def _seed(path: str, store: Path, vehicle) -> int:
+    """Copy the finished points of the map file ``path`` into ``store``; return how many."""
+    from hyperascent.maps import MapFileError, Store, load_map
+    from hyperascent.maps.seeding import seed_store
+
+    try:
+        ds = load_map(path)
+    except (OSError, MapFileError) as error:
+        raise MapCommandError(f"--seed-from {path}: {error}") from None
+    with Store(store, vehicle.name, vehicle.file_hash) as opened:
+        return seed_store(opened, ds, source=str(path))
+
+
 def _command_map(args: argparse.Namespace) -> None:
     from hyperascent.errors import InputError
     from hyperascent.maps import build_map, parse_axis, save_map, summarize
@@ -63,6 +76,9 @@ def _command_map(args: argparse.Namespace) -> None:
     store = Path(args.store) if args.store else out.with_suffix(".sqlite")
     scheduler = args.scheduler or os.environ.get(SCHEDULER_VARIABLE) or None
     executor = scheduler if scheduler else None
+    seeded = _seed(args.seed_from, store, vehicle) if args.seed_from else 0
+    if seeded and not args.json:
+        print(f"seeded {store} with {seeded} finished points of {args.seed_from}")
     try:
         from hyperascent.flight.forces import ForceSettings
 
@@ -93,6 +109,7 @@ def _command_map(args: argparse.Namespace) -> None:
         payload = {
             "vehicle": vehicle.name, "vehicle_file_hash": vehicle.file_hash,
             "out": str(out), "store": str(store), "scheduler": scheduler,
+            "seed_from": args.seed_from, "seeded": seeded,
             "grid": {name: [float(v) for v in axes[name]] for name in DIMS},
             "figures": figures, "summary": summary.as_dict(),
         }
@@ -148,6 +165,10 @@ def add_map_parser(subparsers, parser_class=None) -> argparse.ArgumentParser:
     parser.add_argument("--figures", metavar="DIR",
                         help="also write the q-corridor (Fig. 7) and trim-contour (Fig. 8) "
                         "figures here")
+    parser.add_argument("--seed-from", metavar="MAP",
+                        help="first copy the finished points of this earlier map file (same "
+                        "vehicle and version) into the store, so that a grid extending it "
+                        "trims only the new points")
     parser.add_argument("--scheduler", metavar="ADDRESS",
                         help="Dask scheduler, e.g. tcp://HOST:8786 (default "
                         f"${SCHEDULER_VARIABLE}; needs the 'cluster' extra); "

@@ -135,7 +135,7 @@ REVERSED_AXES = {"--mach": "13:7:7", "--accel": "6:0:7", "--fuel": "1:0:3", "--q
 NOT_NUMERIC = {"--vehicle", "--stl", "--figures", "--format", "--output", "--store", "--out",
                "--scheduler", "--line", "--json", "--no-warm-start", "--version",
                "--map", "--surrogate", "--method", "--scram-only", "--point",
-               "--engine-mode", "--stop-at-limit", "--figure"}
+               "--engine-mode", "--stop-at-limit", "--figure", "--seed-from"}
 
 
 def run(*args: str, cwd=None) -> subprocess.CompletedProcess:

@@ -4,7 +4,9 @@
 Mach, acceleration) grid on any :class:`concurrent.futures.Executor` (local
 processes by default, a Dask cluster, or in-process) and returns an
 :class:`xarray.Dataset`; :class:`Store` keeps every finished trim;
-:func:`save_map` and :func:`load_map` write and read the map as NetCDF.
+:func:`save_map` and :func:`load_map` write and read the map as NetCDF;
+:func:`seed_store` puts an earlier map's points back into a store, so that a
+larger grid trims only its new points.
 See ``docs/maps.md``.
 """
 
@@ -19,6 +21,7 @@ from hyperascent.maps.runner import (
     dask_executor,
     map_dataset,
 )
+from hyperascent.maps.seeding import seed_store
 from hyperascent.maps.store import Store, StoreError, StoreMismatchError
 from hyperascent.maps.summary import MapSummary, format_summary, summarize
 from hyperascent.maps.variables import VARIABLES
@@ -41,5 +44,6 @@ __all__ = [
     "map_dataset",
     "parse_axis",
     "save_map",
+    "seed_store",
     "summarize",
 ]

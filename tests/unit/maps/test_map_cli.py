@@ -145,3 +145,35 @@ def test_engine_mode_reaches_every_trim(tmp_path, capsys, monkeypatch, mode):
             "--workers", "1", "--json", "--engine-mode", mode]
     assert run_map(argv) == 0
     assert seen == [mode, mode]
+
+
+def test_seed_from_an_earlier_map_trims_only_the_new_points(tmp_path, capsys):
+    small = tmp_path / "small.nc"
+    assert run_map([*GRID, "--store", str(tmp_path / "a.sqlite"), "--out", str(small),
+                    "--workers", "1", "--json"]) == 0
+    capsys.readouterr()
+    wider = ["--q-kpa", "50,75,100", *GRID[2:]]
+    argv = [*wider, "--seed-from", str(small), "--store", str(tmp_path / "b.sqlite"),
+            "--out", str(tmp_path / "b.nc"), "--workers", "1"]
+    assert run_map([*argv, "--json"]) == 0
+    payload = json.loads(capsys.readouterr().out)
+    assert payload["seeded"] == 24 and payload["seed_from"] == str(small)
+    assert payload["summary"]["from_store"] == 24 and payload["summary"]["computed"] == 12
+    assert run_map(argv) == 0  # again, human output: the store already has them all
+    out = capsys.readouterr().out
+    assert "seeded" not in out and "36 points" in out
+
+
+@pytest.mark.parametrize("seed", ["missing.nc", "vehicle"])
+def test_a_bad_seed_map_is_one_line(tmp_path, capsys, seed):
+    path = tmp_path / "missing.nc"
+    if seed == "vehicle":  # a map of MAX-1A cannot seed a MAX-1B store
+        assert run_map([*GRID, "--store", str(tmp_path / "a.sqlite"), "--out", str(path),
+                        "--workers", "1", "--json"]) == 0
+        capsys.readouterr()
+    status = run_map([*GRID, "--vehicle", "max1b", "--seed-from", str(path),
+                      "--store", str(tmp_path / "b.sqlite"), "--out", str(tmp_path / "b.nc"),
+                      "--workers", "1"])
+    err = capsys.readouterr().err
+    assert status == 2 and len(err.strip().splitlines()) == 1
+    assert ("--seed-from" in err) if seed == "missing.nc" else ("only a map of the same" in err)
