@@ -496,6 +496,9 @@ def build_parser() -> argparse.ArgumentParser:
     from hyperascent.cli_modes import add_modes_parser
 
     add_modes_parser(sub, _Parser)
+    from hyperascent.cli_study import add_study_parser
+
+    add_study_parser(sub, _Parser)
     return parser
 
 

@@ -33,12 +33,15 @@ import numpy as np
 
 from hyperascent.errors import HyperAscentError, InputError, require_in_range
 
-__all__ = ["DEMO_GRID", "StudyGrid", "run_ascent_study"]
+__all__ = ["DEMO_GRID", "ENGINE_MODES", "StudyGrid", "run_ascent_study"]
+
+#: Engine modes of a study map: scram only (paper §IV.B), or scram, else ram (§IV.D).
+ENGINE_MODES = ("scram", "auto")
 
 
 @dataclass(frozen=True)
 class StudyGrid:
-    """The grid and schedule of an ascent study at one dynamic pressure.
+    """The grid and schedules of an ascent study at one or more dynamic pressures.
 
     Attributes
     ----------
@@ -48,32 +51,93 @@ class StudyGrid:
         Map accelerations [m/s^2].
     fuel_fraction : tuple of float
         Map fuel fractions [-] (fuel on board over the tank capacity).
-    dynamic_pressure : float
-        q of the ascent [Pa].
-    fuel_fraction_start : float
-        Fuel on board at the first Mach number [-]: the largest fraction of
-        the map, so the whole ascent stays inside it.
+    dynamic_pressure : float or tuple of float
+        q of the ascents [Pa]: one constant-q ascent at each, all on one map.
+    fuel_fraction_start : float or tuple of float
+        Fuel on board at the first Mach number [-], one for all dynamic
+        pressures or one per dynamic pressure (the paper's Table 2 starts
+        with 70 % at 50 kPa, full tanks above); within the map's fuel
+        fractions, so the whole ascent stays inside it.
     nodes : int
         Nodes of the optimised schedules [-].
     simulation_nodes : int
-        Nodes of the schedule flown in time [-] (each segment costs two trims).
+        Nodes of the schedule flown in time [-] (each segment costs two
+        trims); the least-fuel constant-q optimum is flown. 0: no check.
     constant_accelerations : tuple of float
         Accelerations of the constant-acceleration baselines [m/s^2].
+    engine_mode : str
+        ``"scram"`` (supersonic combustion only, the paper's Mach 7-13 map,
+        §IV.B) or ``"auto"`` (scram, else ram or unstart: the ram-scram
+        ascent of §IV.D).
+    stop_at_limit : bool
+        Along each acceleration line of the map, record the accelerations past
+        a physical limit as infeasible without trimming them
+        (:func:`hyperascent.build_map`).
+    free_altitude_bounds : tuple of float, optional
+        (lowest, highest) q [Pa] of the free-altitude paths A (ends free) and
+        B (q at the highest at both ends) of the paper's Fig. 19; None: none.
+        Needs two or more dynamic pressures.
+    spacing : str
+        Nodes evenly spaced in ``"speed"`` or ``"mach"`` number.
     """
 
     mach: tuple = (7.0, 8.5, 10.0)
     acceleration: tuple = (0.0, 1.0, 2.0)
     fuel_fraction: tuple = (0.0, 0.5)
-    dynamic_pressure: float = 100e3
-    fuel_fraction_start: float = 0.5
+    dynamic_pressure: float | tuple = 100e3
+    fuel_fraction_start: float | tuple = 0.5
     nodes: int = 21
     simulation_nodes: int = 3
     constant_accelerations: tuple = field(default=(1.0, 2.0))
+    engine_mode: str = "scram"
+    stop_at_limit: bool = False
+    free_altitude_bounds: tuple | None = None
+    spacing: str = "speed"
+
+    @property
+    def dynamic_pressures(self) -> tuple[float, ...]:
+        """The dynamic pressures of the ascents [Pa]."""
+        return tuple(float(q) for q in np.atleast_1d(self.dynamic_pressure))
+
+    @property
+    def fuel_fraction_starts(self) -> tuple[float, ...]:
+        """Fuel on board at the start of the ascent at each dynamic pressure [-]."""
+        starts = tuple(float(f) for f in np.atleast_1d(self.fuel_fraction_start))
+        return starts * len(self.dynamic_pressures) if len(starts) == 1 else starts
 
     @property
     def points(self) -> int:
         """Trims in the map [-]."""
-        return len(self.mach) * len(self.acceleration) * len(self.fuel_fraction)
+        return (len(self.mach) * len(self.acceleration) * len(self.fuel_fraction)
+                * len(self.dynamic_pressures))
+
+    def check(self) -> None:
+        """Raise :class:`~hyperascent.errors.InputError` naming the first field out of range."""
+        if len(self.mach) < 2:
+            raise InputError("grid.mach", self.mach, "at least 2 Mach numbers (start and end)")
+        starts = np.atleast_1d(self.fuel_fraction_start)
+        if len(starts) not in (1, len(self.dynamic_pressures)):
+            raise InputError("grid.fuel_fraction_start", self.fuel_fraction_start,
+                             f"one value, or one per dynamic pressure "
+                             f"({len(self.dynamic_pressures)})")
+        for start in self.fuel_fraction_starts:
+            require_in_range("grid.fuel_fraction_start", start, min(self.fuel_fraction),
+                             max(self.fuel_fraction))
+        if self.engine_mode not in ENGINE_MODES:
+            raise InputError("grid.engine_mode", self.engine_mode, " or ".join(ENGINE_MODES))
+        if self.spacing not in ("speed", "mach"):
+            raise InputError("grid.spacing", self.spacing, "speed or mach")
+        if self.simulation_nodes != 0 and self.simulation_nodes < 2:
+            raise InputError("grid.simulation_nodes", self.simulation_nodes,
+                             "0 (no time-domain check) or at least 2")
+        if self.free_altitude_bounds is not None:
+            low, high = (float(b) for b in self.free_altitude_bounds)
+            if not 0.0 < low < high:
+                raise InputError("grid.free_altitude_bounds", self.free_altitude_bounds,
+                                 "(lowest, highest) dynamic pressure, 0 < lowest < highest [Pa]")
+            if len(self.dynamic_pressures) < 2:
+                raise InputError("grid.dynamic_pressure", self.dynamic_pressure,
+                                 "two or more dynamic pressures for free-altitude paths")
 
 
 #: The demo's grid: MAX-1A at q = 100 kPa over the Mach range it trims in with the
@@ -86,24 +150,47 @@ def _say(progress: bool, words: str) -> None:
         print(words, file=sys.stderr, flush=True)
 
 
-def _simulate(vehicle, surrogate, grid: StudyGrid, force_settings, progress: bool,
+def _simulate(vehicle, surrogate, grid: StudyGrid, best, force_settings, progress: bool,
               trim_function):
-    """Fly the direct optimum on ``simulation_nodes`` nodes in time; (simulation, message)."""
+    """Fly the best ascent's direct optimum on ``simulation_nodes`` nodes; (simulation, message)."""
     from hyperascent.trajectory.optimize import optimize_ascent
     from hyperascent.trajectory.simulate import simulate
 
+    if grid.simulation_nodes == 0:
+        return None, "The time-domain check was not asked for (grid.simulation_nodes = 0)."
+    if best is None:
+        return None, "The time-domain check could not run: no optimum to fly."
     try:
-        schedule = optimize_ascent(surrogate, grid.mach[0], grid.mach[-1], grid.dynamic_pressure,
-                                   grid.fuel_fraction_start, method="direct",
-                                   nodes=grid.simulation_nodes)
+        schedule = optimize_ascent(surrogate, grid.mach[0], grid.mach[-1], best.dynamic_pressure,
+                                   best.fuel_fraction_start, method="direct",
+                                   nodes=grid.simulation_nodes, spacing=grid.spacing)
         return simulate(vehicle, schedule, progress=progress, trim_function=trim_function,
                         force_settings=force_settings), ""
     except HyperAscentError as error:
         return None, f"The time-domain check could not run: {error}"
 
 
-def _summary(runs, simulation, message, seconds) -> dict:
-    methods = [{"label": run.label, "method": run.method, "fuel_used_kg": run.fuel_used,
+def _best(runs):
+    """Return the least-fuel run of an optimiser (direct, sequential, DP), or None."""
+    from hyperascent.report._html_study import OPTIMA
+
+    flown = [r for r in runs if r.method in OPTIMA and r.trajectory is not None
+             and math.isfinite(r.fuel_used)]
+    return min(flown, key=lambda r: r.fuel_used) if flown else None
+
+
+def _free_row(trajectory, message: str) -> dict:
+    if trajectory is None:
+        return {"fuel_used_kg": None, "time_s": None, "message": message}
+    return {"fuel_used_kg": float(trajectory.fuel_used), "time_s": float(trajectory.total_time),
+            "dynamic_pressure_Pa": [float(q) for q in trajectory.dynamic_pressure],
+            "mach": [float(m) for m in trajectory.mach], "message": trajectory.message}
+
+
+def _summary(runs, best, simulation, message, seconds) -> dict:
+    methods = [{"label": run.label, "method": run.method,
+                "dynamic_pressure_Pa": run.dynamic_pressure,
+                "fuel_fraction_start": run.fuel_fraction_start, "fuel_used_kg": run.fuel_used,
                 "time_s": run.total_time, "error": run.error} for run in runs]
     check = None
     if simulation is not None:
@@ -111,10 +198,14 @@ def _summary(runs, simulation, message, seconds) -> dict:
                  "predicted_fuel_used_kg": simulation.predicted_fuel_used,
                  "time_s": simulation.total_time,
                  "predicted_time_s": simulation.predicted_total_time,
+                 "dynamic_pressure_Pa": best.dynamic_pressure,
                  "trims": int(simulation.converged.size),
                  "converged": int(np.sum(simulation.converged))}
-    return {"methods": methods, "simulation": check, "simulation_message": message,
-            "seconds": seconds}
+    least = None if best is None else {"label": best.label,
+                                       "dynamic_pressure_Pa": best.dynamic_pressure,
+                                       "fuel_used_kg": best.fuel_used}
+    return {"methods": methods, "best": least, "simulation": check,
+            "simulation_message": message, "seconds": seconds}
 
 
 def _finite(value):
@@ -127,9 +218,46 @@ def _finite(value):
     return value
 
 
+def _seed(store: Path, vehicle, seed_from, progress: bool) -> int:
+    """Copy an earlier map's finished points into the study's store; return how many."""
+    if seed_from is None:
+        return 0
+    from hyperascent.maps import Store, load_map, seed_store
+
+    ds = seed_from if hasattr(seed_from, "attrs") else load_map(seed_from)
+    source = "" if hasattr(seed_from, "attrs") else str(seed_from)
+    with Store(store, vehicle.name, vehicle.file_hash) as opened:
+        seeded = seed_store(opened, ds, source=source)
+    _say(progress, f"    seeded the store with {seeded} finished points of "
+                   f"{source or 'the given map'}")
+    return seeded
+
+
+def _optimise(surrogate, grid: StudyGrid) -> tuple[list, dict]:
+    """Run the optimisers and baselines at each q, and the free-altitude paths A and B."""
+    from hyperascent.report.html import run_fixed_ends, run_free_altitude, run_study
+
+    mach = (grid.mach[0], grid.mach[-1])
+    runs = []
+    for q, start in zip(grid.dynamic_pressures, grid.fuel_fraction_starts, strict=True):
+        runs += run_study(surrogate, mach=mach, dynamic_pressures=[q],
+                          fuel_fraction_start=start, nodes=grid.nodes,
+                          accelerations=grid.constant_accelerations, spacing=grid.spacing)
+    free = {}
+    if grid.free_altitude_bounds is not None:
+        start = grid.fuel_fraction_starts[-1]  # the paper's paths start at the highest q's load
+        path, _, message = run_free_altitude(surrogate, mach=mach, fuel_fraction_start=start,
+                                             nodes=grid.nodes, bounds=grid.free_altitude_bounds,
+                                             constant=False)
+        free["A"] = (path, message)
+        free["B"] = run_fixed_ends(surrogate, mach=mach, fuel_fraction_start=start,
+                                   nodes=grid.nodes, bounds=grid.free_altitude_bounds)
+    return runs, free
+
+
 def run_ascent_study(out_dir, vehicle="max1a", grid: StudyGrid = DEMO_GRID, *,
                      workers: int | None = None, executor=None, progress: bool = True,
-                     trim_function=None) -> dict:
+                     trim_function=None, seed_from=None) -> dict:
     """Run the minimum-fuel ascent study and write its folder (map, surrogate, report).
 
     Parameters
@@ -150,13 +278,19 @@ def run_ascent_study(out_dir, vehicle="max1a", grid: StudyGrid = DEMO_GRID, *,
     trim_function : callable, optional
         Replaces :func:`hyperascent.trim` in the map and the time-domain check
         (same signature and result attributes; tests use an analytic double).
+    seed_from : str, os.PathLike or xarray.Dataset, optional
+        An earlier map of the same vehicle and version (a file or a dataset):
+        its finished points go into the store first and are not trimmed again
+        (:func:`hyperascent.maps.seed_store`).
 
     Returns
     -------
     dict
-        The files written, the fuel [kg] and time [s] of every method (None
-        for a method that could not fly the ascent), the time-domain check,
-        and the wall time of each stage [s]; also written to ``study.json``.
+        The files written; the fuel [kg] and time [s] of every method at each
+        dynamic pressure (None for a method that could not fly the ascent),
+        the least-fuel optimum, the free-altitude paths when asked for, the
+        time-domain check of the least-fuel optimum, and the wall time of
+        each stage [s]; also written to ``study.json``.
 
     Raises
     ------
@@ -165,48 +299,50 @@ def run_ascent_study(out_dir, vehicle="max1a", grid: StudyGrid = DEMO_GRID, *,
     """
     from hyperascent.flight.forces import ForceSettings
     from hyperascent.maps import build_map, save_map, summarize
-    from hyperascent.report.html import run_study, write_report
+    from hyperascent.report.html import write_report
     from hyperascent.trajectory.surrogate import Surrogate
     from hyperascent.vehicle import Vehicle, load_vehicle
 
     if not isinstance(vehicle, Vehicle):
         vehicle = load_vehicle(str(vehicle))
-    if len(grid.mach) < 2:
-        raise InputError("grid.mach", grid.mach, "at least 2 Mach numbers (start and end)")
-    require_in_range("grid.fuel_fraction_start", grid.fuel_fraction_start,
-                     min(grid.fuel_fraction), max(grid.fuel_fraction))
+    grid.check()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    force_settings = ForceSettings(engine_mode="scram")
+    force_settings = ForceSettings(engine_mode=grid.engine_mode)
+    scram_only = grid.engine_mode == "scram"
+    pressures = ", ".join(f"{q / 1e3:g}" for q in grid.dynamic_pressures)
     seconds = {}
 
     start = time.perf_counter()
+    mode = "scram mode" if scram_only else "scram, else ram"
     _say(progress, f"1/4 operating map: {grid.points} trims of {vehicle.name} at "
-                   f"q = {grid.dynamic_pressure / 1e3:g} kPa (scram mode), store "
-                   f"{out / 'study.sqlite'}")
+                   f"q = {pressures} kPa ({mode}), store {out / 'study.sqlite'}")
+    seeded = _seed(out / "study.sqlite", vehicle, seed_from, progress)
     ds = build_map(vehicle, mach=list(grid.mach), acceleration=list(grid.acceleration),
                    fuel_fraction=list(grid.fuel_fraction),
-                   dynamic_pressure=grid.dynamic_pressure, store=out / "study.sqlite",
+                   dynamic_pressure=list(grid.dynamic_pressures), store=out / "study.sqlite",
                    executor=executor, workers=workers, progress=progress,
-                   trim_function=trim_function, trim_options={"force_settings": force_settings})
+                   trim_function=trim_function, stop_at_limit=grid.stop_at_limit,
+                   trim_options={"force_settings": force_settings})
     save_map(ds, out / "map.nc")
     seconds["map"] = time.perf_counter() - start
 
     start = time.perf_counter()
     _say(progress, "2/4 surrogate and optimisers (direct, sequential, dynamic programming, "
-                   "maximum and constant acceleration)")
-    surrogate = Surrogate.from_map(ds, scram_only=True)
+                   "maximum and constant acceleration"
+                   + (", free altitude)" if grid.free_altitude_bounds else ")"))
+    surrogate = Surrogate.from_map(ds, scram_only=scram_only)
     surrogate.save(out / "surrogate.nc")
-    runs = run_study(surrogate, mach=(grid.mach[0], grid.mach[-1]),
-                     dynamic_pressures=[grid.dynamic_pressure],
-                     fuel_fraction_start=grid.fuel_fraction_start, nodes=grid.nodes,
-                     accelerations=grid.constant_accelerations)
+    runs, free = _optimise(surrogate, grid)
+    best = _best(runs)
     seconds["optimisation"] = time.perf_counter() - start
 
     start = time.perf_counter()
-    _say(progress, f"3/4 time-domain check: the direct optimum on {grid.simulation_nodes} "
-                   f"nodes flown with {2 * grid.simulation_nodes - 1} trims")
-    simulation, message = _simulate(vehicle, surrogate, grid, force_settings, progress,
+    where = "" if best is None else f" at q = {best.dynamic_pressure / 1e3:g} kPa"
+    _say(progress, f"3/4 time-domain check: the direct optimum{where} on "
+                   f"{grid.simulation_nodes} nodes flown with {2 * grid.simulation_nodes - 1} "
+                   "trims" if grid.simulation_nodes else "3/4 time-domain check: not asked for")
+    simulation, message = _simulate(vehicle, surrogate, grid, best, force_settings, progress,
                                     trim_function)
     seconds["simulation"] = time.perf_counter() - start
 
@@ -214,24 +350,42 @@ def run_ascent_study(out_dir, vehicle="max1a", grid: StudyGrid = DEMO_GRID, *,
     _say(progress, f"4/4 report: {out / 'report' / 'index.html'}")
     (out / "vehicle.toml").write_text(_vehicle_text(vehicle), encoding="utf-8")
     fit = surrogate.cross_validation()
+    free_a, message_a = free.get("A", (None, ""))
+    free_b, message_b = free.get("B", (None, ""))
     page = write_report(
         out / "report", vehicle, ds, runs,
         provenance={"study folder": str(out.resolve()),
                     "surrogate leave-one-out RMS of fuel flow [kg/s]":
                         f"{fit['fuel_mass_flow'].rms:.4g}" if "fuel_mass_flow" in fit else "-"},
-        settings={"engine mode": "scram only (paper §IV.B)", "surrogate degree in a": 2,
-                  "starting fuel fraction": grid.fuel_fraction_start},
-        simulation=simulation, simulation_message=message)
+        settings={"engine mode": "scram only (paper §IV.B)" if scram_only
+                  else "scram, else ram or unstart (paper §IV.D)",
+                  "surrogate degree in a": surrogate.degree,
+                  "starting fuel fraction": ", ".join(f"{f:g}"
+                                                      for f in grid.fuel_fraction_starts),
+                  "nodes": f"{grid.nodes}, evenly spaced in {grid.spacing}"},
+        simulation=simulation, simulation_message=message,
+        free_altitude=free_a, free_altitude_message=message_a,
+        free_altitude_fixed_ends=free_b, free_altitude_fixed_ends_message=message_b,
+        surrogate=surrogate)
     seconds["report"] = time.perf_counter() - start
 
     counts = summarize(ds)
     result = {
         "study": str(out), "report": str(page), "map": str(out / "map.nc"),
-        "vehicle": vehicle.name, "dynamic_pressure_Pa": grid.dynamic_pressure,
-        "mach": [grid.mach[0], grid.mach[-1]], "fuel_fraction_start": grid.fuel_fraction_start,
-        "trims": counts.total, "trimmed": counts.trimmed,
-        **_summary(runs, simulation, message, seconds),
+        "vehicle": vehicle.name,
+        "dynamic_pressure_Pa": (best.dynamic_pressure if best is not None
+                                else grid.dynamic_pressures[0]),
+        "dynamic_pressures_Pa": list(grid.dynamic_pressures),
+        "mach": [grid.mach[0], grid.mach[-1]],
+        "fuel_fraction_start": (best.fuel_fraction_start if best is not None
+                                else grid.fuel_fraction_starts[0]),
+        "engine_mode": grid.engine_mode, "trims": counts.total, "trimmed": counts.trimmed,
+        "seeded": seeded,
+        **_summary(runs, best, simulation, message, seconds),
     }
+    if free:
+        result["free_altitude"] = {"A": _free_row(free_a, message_a),
+                                   "B": _free_row(free_b, message_b)}
     result = _finite(result)  # NaN (a method that could not fly) -> None: strict JSON
     (out / "study.json").write_text(json.dumps(result, indent=2, allow_nan=False),
                                     encoding="utf-8")

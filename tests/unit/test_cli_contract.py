@@ -84,6 +84,7 @@ def needed(path, tmp_path: Path) -> list[str]:
         ("atmosphere",): ["--altitude-km", "30"],
         ("optimize",): ["--map", str(tmp_path / "none.nc")],
         ("report",): [str(tmp_path / "study")],
+        ("study",): ["demo", "--out", str(tmp_path / "study")],
     }.get(tuple(path), [])
 
 
@@ -107,6 +108,7 @@ SLOW = {
     ("report",): "tests/unit/report/test_report_html.py::"
     "test_report_json_lists_the_page_and_the_table",
     ("modes",): "tests/unit/test_cli.py::test_modes_json_and_figure_scram_only",
+    ("study",): "tests/unit/maps/test_studies.py::test_study_json_from_the_command_line",
 }
 
 #: A value out of the allowed range for every option that takes a number.
@@ -126,6 +128,8 @@ BAD_VALUES = {
     "--dpi": ["0"],
     "--workers": ["0"],
     "--nodes": ["1"],
+    "--tanks": ["0"],
+    "--simulation-nodes": ["1"],
     "--er-max": ["0"],
     "--tolerance": ["0"],
 }
@@ -135,7 +139,7 @@ REVERSED_AXES = {"--mach": "13:7:7", "--accel": "6:0:7", "--fuel": "1:0:3", "--q
 NOT_NUMERIC = {"--vehicle", "--stl", "--figures", "--format", "--output", "--store", "--out",
                "--scheduler", "--line", "--json", "--no-warm-start", "--version",
                "--map", "--surrogate", "--method", "--scram-only", "--point",
-               "--engine-mode", "--stop-at-limit", "--figure", "--seed-from"}
+               "--engine-mode", "--stop-at-limit", "--figure", "--seed-from", "--list"}
 
 
 def run(*args: str, cwd=None) -> subprocess.CompletedProcess:

@@ -136,7 +136,8 @@ def _label(method: str, acceleration: float | None) -> str:
 def run_study(surrogate, *, mach: tuple[float, float] | None = None,
               dynamic_pressures: Sequence[float] | None = None,
               fuel_fraction_start: float = 1.0, nodes: int = 31,
-              accelerations: Sequence[float] = (1.0, 2.0, 3.0, 4.0)) -> list[MethodRun]:
+              accelerations: Sequence[float] = (1.0, 2.0, 3.0, 4.0),
+              spacing: str = "speed") -> list[MethodRun]:
     """Run every optimiser and baseline of the report at each dynamic pressure.
 
     Parameters
@@ -154,6 +155,8 @@ def run_study(surrogate, *, mach: tuple[float, float] | None = None,
         Nodes of each schedule [-], >= 2.
     accelerations : sequence of float
         The constant schedules' accelerations [m/s^2] (paper Table 2: 1 to 4).
+    spacing : str
+        Nodes evenly spaced in ``"speed"`` (default) or ``"mach"`` number.
 
     Returns
     -------
@@ -181,7 +184,8 @@ def run_study(surrogate, *, mach: tuple[float, float] | None = None,
                 try:
                     trajectory = optimize_ascent(surrogate, mach_start, mach_end, float(q),
                                                  fuel_fraction_start=fuel_fraction_start,
-                                                 method=method, nodes=nodes, **extra)
+                                                 method=method, nodes=nodes, spacing=spacing,
+                                                 **extra)
                 except HyperAscentError as error:
                     runs.append(MethodRun(**common, error=str(error),
                                           seconds=time.perf_counter() - started))
