@@ -44,31 +44,6 @@ GRID = {"mach": [7.0, 8.0, 12.5], "acceleration": [0.0, 2.0, 6.0],
         "fuel_fraction": [0.0, 0.5, 1.0], "dynamic_pressure": [60e3, 100e3]}  # 54 points
 
 
-@pytest.fixture(scope="module")
-def vehicle():
-    return ha.Vehicle.from_preset("max1a")
-
-
-@pytest.fixture
-def calls(tmp_path, monkeypatch):
-    """The toy's call log (one line per trim, across processes)."""
-    path = tmp_path / "calls.log"
-    monkeypatch.setenv("MAP_TOY_CALLS", str(path))
-
-    def read():
-        if not path.exists():
-            return []
-        rows = []
-        for line in path.read_text().splitlines():
-            point, start = line.split(" | ")
-            rows.append((tuple(float(x) for x in point.split()),
-                         None if start == "none" else tuple(float(x) for x in start.split())))
-        path.unlink()
-        return rows
-
-    return read
-
-
 def build(vehicle, **kwargs):
     options = {"executor": "serial", "progress": False, "trim_function": toy_trim, **GRID}
     options.update(kwargs)

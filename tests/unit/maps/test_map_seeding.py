@@ -11,7 +11,6 @@ import pytest
 import xarray as xr
 from map_toy_trim import toy_trim
 
-import hyperascent as ha
 from hyperascent.maps import DIMS, VARIABLES, StoreMismatchError, build_map, load_map, save_map
 from hyperascent.maps.seeding import map_records, seed_store
 from hyperascent.maps.store import Store
@@ -21,28 +20,6 @@ SMALL = {"mach": [7.0, 8.0, 12.5], "acceleration": [0.0, 6.0, 8.0],
 #: SMALL extended along two axes: more accelerations and another dynamic pressure.
 LARGE = {**SMALL, "acceleration": [0.0, 6.0, 8.0, 9.0, 10.0],
          "dynamic_pressure": [60e3, 100e3]}
-
-
-@pytest.fixture(scope="module")
-def vehicle():
-    return ha.Vehicle.from_preset("max1a")
-
-
-@pytest.fixture
-def calls(tmp_path, monkeypatch):
-    """Points the toy trim was called at (the log is emptied on each read)."""
-    path = tmp_path / "calls.log"
-    monkeypatch.setenv("MAP_TOY_CALLS", str(path))
-
-    def read():
-        if not path.exists():
-            return []
-        points = [tuple(float(x) for x in line.split(" | ")[0].split())
-                  for line in path.read_text().splitlines()]
-        path.unlink()
-        return points
-
-    return read
 
 
 def build(vehicle, grid, **kwargs):
@@ -85,7 +62,7 @@ def test_an_extended_grid_trims_only_its_new_points_and_equals_a_fresh_build(
         assert seed_store(opened, small, source="small.nc") == 18
         assert seed_store(opened, small) == 0  # already there: kept as they are
     extended = build(vehicle, LARGE, store=store)
-    new_points = set(calls())
+    new_points = {point for point, _ in calls()}
     old_points = set(map(tuple, np.array(np.meshgrid(*(SMALL[d] for d in DIMS),
                                                      indexing="ij")).reshape(4, -1).T))
     assert new_points and not new_points & old_points
@@ -110,7 +87,7 @@ def test_failed_points_are_not_seeded_and_are_trimmed_again(vehicle, calls, tmp_
     with open_store(store, vehicle) as opened:
         assert seed_store(opened, small) == 12
     build(vehicle, SMALL, store=store)
-    assert {p[2] for p in calls()} == {8.0}
+    assert {point[2] for point, _ in calls()} == {8.0}
 
 
 @pytest.mark.parametrize("key", ["vehicle_file_hash", "hyperascent_version"])
