@@ -234,7 +234,11 @@ def _seed(store: Path, vehicle, seed_from, progress: bool) -> int:
 
 
 def _optimise(surrogate, grid: StudyGrid) -> tuple[list, dict]:
-    """Run the optimisers and baselines at each q, and the free-altitude paths A and B."""
+    """Run the optimisers and baselines at each q, and the free-altitude paths A and B.
+
+    ``free`` holds ``"A"`` and ``"B"`` as (path or None, message) and ``"constant"``,
+    the direct optima at each q on the free paths' nodes (evenly spaced in Mach number).
+    """
     from hyperascent.report.html import run_fixed_ends, run_free_altitude, run_study
 
     mach = (grid.mach[0], grid.mach[-1])
@@ -246,10 +250,11 @@ def _optimise(surrogate, grid: StudyGrid) -> tuple[list, dict]:
     free = {}
     if grid.free_altitude_bounds is not None:
         start = grid.fuel_fraction_starts[-1]  # the paper's paths start at the highest q's load
-        path, _, message = run_free_altitude(surrogate, mach=mach, fuel_fraction_start=start,
-                                             nodes=grid.nodes, bounds=grid.free_altitude_bounds,
-                                             constant=False)
+        path, constant, message = run_free_altitude(
+            surrogate, mach=mach, fuel_fraction_start=start, nodes=grid.nodes,
+            bounds=grid.free_altitude_bounds)
         free["A"] = (path, message)
+        free["constant"] = constant
         free["B"] = run_fixed_ends(surrogate, mach=mach, fuel_fraction_start=start,
                                    nodes=grid.nodes, bounds=grid.free_altitude_bounds)
     return runs, free
@@ -365,6 +370,7 @@ def run_ascent_study(out_dir, vehicle="max1a", grid: StudyGrid = DEMO_GRID, *,
                   "nodes": f"{grid.nodes}, evenly spaced in {grid.spacing}"},
         simulation=simulation, simulation_message=message,
         free_altitude=free_a, free_altitude_message=message_a,
+        free_altitude_runs=free.get("constant", ()),
         free_altitude_fixed_ends=free_b, free_altitude_fixed_ends_message=message_b,
         surrogate=surrogate)
     seconds["report"] = time.perf_counter() - start

@@ -98,3 +98,19 @@ def test_free_altitude_beats_every_constant_q_with_ends_free_or_fixed(surrogate)
         assert np.all(np.abs(path.flight_path_angle) <= np.radians(4.0) + 1e-9)
     assert b.dynamic_pressure[0] == pytest.approx(100e3)
     assert b.dynamic_pressure[-1] == pytest.approx(100e3)
+
+
+@pytest.mark.slow
+def test_the_50_kpa_optimum_flown_in_time_is_within_2_percent(surrogate):
+    """Issue 9's check on the ram-mode ascent: 11 ram-mode trims (about 15 minutes on a core).
+
+    Session 11: 2577.8 kg flown against 2614.8 kg predicted on the same 6 nodes (+1.4 %,
+    the 6-node trapezoid in speed against Simpson in time) and 2579.3 kg on 26 nodes; the
+    trimmed fuel flows within 0.82 % of the surrogate's at the nodes."""
+    schedule = optimize_ascent(surrogate, 4.5, 7.0, 50e3, FUEL, "direct", nodes=6,
+                               spacing="mach")
+    flown = ha.simulate(ha.Vehicle.from_preset("max1b"), schedule, progress=False)
+    assert flown.all_converged
+    assert abs(flown.fuel_error) < 0.02
+    assert np.all(np.abs(flown.node_fuel_flow_error) < 0.02)
+    assert flown.fuel_used == pytest.approx(run(surrogate, 50e3, "direct").fuel_used, rel=0.02)
