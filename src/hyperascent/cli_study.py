@@ -144,7 +144,9 @@ def _command_study(args: argparse.Namespace) -> None:
         raise StudyCommandError(f"interrupted: the finished trims are in {out}/study.sqlite; "
                                 "run the same command again to resume") from None
     except OSError as error:
-        raise StudyCommandError(f"--seed-from {args.seed_from}: {error}") from None
+        where = f"--out {out}" if args.seed_from is None else f"--out {out} or --seed-from " \
+            f"{args.seed_from}"
+        raise StudyCommandError(f"{where}: {error.strerror or error}") from None
     print(json.dumps(result, indent=2) if args.json else _format(result))
 
 
