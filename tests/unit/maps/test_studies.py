@@ -189,3 +189,14 @@ def test_the_list_and_a_wrong_name(capsys):
         main(["study", "table3"])
     assert exit_.value.code == 2
     assert "invalid choice" in capsys.readouterr().err
+
+
+def test_a_folder_that_cannot_be_written_is_named(tmp_path, capsys):
+    from hyperascent.cli import main
+
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    assert main(["study", "demo", "--out", str(blocker / "study"), "--simulation-nodes",
+                 "0"]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and f"--out {blocker / 'study'}" in err
