@@ -42,15 +42,13 @@ def _dest(option: str) -> str:
 
 def _seed(path: str, store: Path, vehicle) -> int:
     """Copy the finished points of the map file ``path`` into ``store``; return how many."""
-    from hyperascent.maps import MapFileError, Store, load_map
-    from hyperascent.maps.seeding import seed_store
+    from hyperascent.maps import MapFileError
+    from hyperascent.maps.seeding import seed_store_file
 
     try:
-        ds = load_map(path)
+        return seed_store_file(store, vehicle, path)
     except (OSError, MapFileError) as error:
         raise MapCommandError(f"--seed-from {path}: {error}") from None
-    with Store(store, vehicle.name, vehicle.file_hash) as opened:
-        return seed_store(opened, ds, source=str(path))
 
 
 def _command_map(args: argparse.Namespace) -> None:

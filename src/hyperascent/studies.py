@@ -114,13 +114,15 @@ def _study(name: str) -> PaperStudy:
     return PAPER_STUDIES[name]
 
 
-def _ours(result: dict, q: float, fuel: float, label) -> float | None:
-    """Our fuel [kg] of the methods matching (q, tanks): the least of the optima, or one label."""
+def _ours(result: dict, q: float, fuel: float | None, label) -> float | None:
+    """Our fuel [kg] of the methods at (q, tanks; None: any): the least optimum, or one label."""
+    from hyperascent.report._html_study import OPTIMA
+
     rows = [m for m in result["methods"] if math.isclose(m["dynamic_pressure_Pa"], q)
-            and math.isclose(m["fuel_fraction_start"], fuel) and m["fuel_used_kg"] is not None]
+            and (fuel is None or math.isclose(m["fuel_fraction_start"], fuel))
+            and m["fuel_used_kg"] is not None]
     if label == "optimum":
-        rows = [m for m in rows if m["method"] in ("direct", "sequential",
-                                                   "dynamic_programming")]
+        rows = [m for m in rows if m["method"] in OPTIMA]
     else:
         rows = [m for m in rows if m["label"] == label]
     return min((m["fuel_used_kg"] for m in rows), default=None)
@@ -167,11 +169,8 @@ def paper_comparison(name: str, result: dict) -> list[dict]:
                 add(f"{row}, {q / 1e3:g} kPa, tanks {fuel:.0%}", paper, ours)
     elif name == "dynamic-pressure":
         same = result["mach"] == list(PAPER_MAX1B["mach"])
-        for q, paper in PAPER_MAX1B["constant"].items():
-            starts = {m["fuel_fraction_start"] for m in result["methods"]
-                      if math.isclose(m["dynamic_pressure_Pa"], q)}
-            ours = min((v for f in starts if (v := _ours(result, q, f, "optimum")) is not None),
-                       default=None) if same else None
+        for q, paper in PAPER_MAX1B["constant"].items():  # the paper gives no tank load
+            ours = _ours(result, q, None, "optimum") if same else None
             add(f"optimum at constant q = {q / 1e3:g} kPa", paper, ours)
         for path, paper in PAPER_MAX1B["free"].items():
             ours = result.get("free_altitude", {}).get(path, {}).get("fuel_used_kg")

@@ -172,11 +172,9 @@ def _simulate(vehicle, surrogate, grid: StudyGrid, best, force_settings, progres
 
 def _best(runs):
     """Return the least-fuel run of an optimiser (direct, sequential, DP), or None."""
-    from hyperascent.report._html_study import OPTIMA
+    from hyperascent.report._html_dynamic_pressure import best_by_pressure
 
-    flown = [r for r in runs if r.method in OPTIMA and r.trajectory is not None
-             and math.isfinite(r.fuel_used)]
-    return min(flown, key=lambda r: r.fuel_used) if flown else None
+    return min(best_by_pressure(runs), key=lambda r: r.fuel_used, default=None)
 
 
 def _free_row(trajectory, message: str) -> dict:
@@ -222,14 +220,11 @@ def _seed(store: Path, vehicle, seed_from, progress: bool) -> int:
     """Copy an earlier map's finished points into the study's store; return how many."""
     if seed_from is None:
         return 0
-    from hyperascent.maps import Store, load_map, seed_store
+    from hyperascent.maps.seeding import seed_store_file
 
-    ds = seed_from if hasattr(seed_from, "attrs") else load_map(seed_from)
-    source = "" if hasattr(seed_from, "attrs") else str(seed_from)
-    with Store(store, vehicle.name, vehicle.file_hash) as opened:
-        seeded = seed_store(opened, ds, source=source)
-    _say(progress, f"    seeded the store with {seeded} finished points of "
-                   f"{source or 'the given map'}")
+    seeded = seed_store_file(store, vehicle, seed_from)
+    source = "the given map" if hasattr(seed_from, "attrs") else seed_from
+    _say(progress, f"    seeded the store with {seeded} finished points of {source}")
     return seeded
 
 

@@ -24,7 +24,7 @@ from hyperascent.maps.variables import VARIABLES
 if TYPE_CHECKING:
     import xarray as xr
 
-__all__ = ["map_records", "seed_store"]
+__all__ = ["map_records", "seed_store", "seed_store_file"]
 
 #: Statuses copied from a map: failed points are retried, as on resume.
 SEEDED_STATUSES = ("trimmed", "infeasible")
@@ -101,3 +101,28 @@ def seed_store(store: Store, ds: xr.Dataset, source: str = "") -> int:
             f"{store.identity['hyperascent_version']}: only a map of the same vehicle and "
             "version can seed it")
     return store.put_many(map_records(ds), run_id=f"seeded from {source}" if source else "seeded")
+
+
+def seed_store_file(store_path, vehicle, seed_from) -> int:
+    """Open (or create) the store file of ``vehicle`` and seed it from a map; return how many.
+
+    Parameters
+    ----------
+    store_path : str or os.PathLike
+        The SQLite store of the run to come.
+    vehicle : hyperascent.Vehicle
+        Its vehicle (name and ``file_hash``).
+    seed_from : str, os.PathLike or xarray.Dataset
+        The earlier map: a NetCDF file (:func:`~hyperascent.maps.load_map`) or a dataset.
+
+    Returns
+    -------
+    int
+        Points inserted (:func:`seed_store`).
+    """
+    from hyperascent.maps.netcdf import load_map
+
+    is_dataset = hasattr(seed_from, "attrs")
+    ds = seed_from if is_dataset else load_map(seed_from)
+    with Store(store_path, vehicle.name, vehicle.file_hash) as opened:
+        return seed_store(opened, ds, source="" if is_dataset else str(seed_from))
