@@ -4,13 +4,13 @@ The paper's §IV.D (Figs. 16-19) flies MAX-1B from Mach 4.5 to 7 through the
 ram-scram transition and finds: a lower dynamic pressure keeps the engine in ram
 mode to a higher Mach number; the best constant q is below 100 kPa (55 kPa);
 free altitude beats every constant q, also with both ends held at 100 kPa. This
-map (q = 50, 55, 75, 100 kPa x Mach 4.5:7:6 x a 0:6:7 x fuel 0.3, 0.5, both
+map (q = 50, 55, 75, 100 kPa x Mach 4.5:7:6 x a 0:8:9 x fuel 0.3, 0.5, both
 engine modes; the ram-mode isolator with its friction, session 10; extended from
-a <= 4 to a <= 6 m/s^2 in session 11, and by the paper's best q, 55 kPa, in
-session 12) lets us check those findings with the
+a <= 4 to a <= 6 m/s^2 in session 11, by the paper's best q, 55 kPa, in session
+12, and to a <= 8 m/s^2 in session 13) lets us check those findings with the
 numbers docs/studies.md quotes (26 nodes evenly spaced in Mach number, tanks
 half full at Mach 4.5). On it the best constant q is below 100 kPa at a
-constant 1 or 2 m/s^2 (55 and 75 kPa) but not on the envelope, where 100 kPa burns 8.7 % less
+constant 1 or 2 m/s^2 (55 and 75 kPa) but not on the envelope, where 100 kPa burns 9.3 % less
 than 75 kPa: the envelope grows with q faster than ram mode's advantage at
 low q (the paper finds the opposite for its MAX-1B, 55 kPa best).
 """
@@ -31,11 +31,11 @@ MAP = Path(__file__).resolve().parents[3] / "examples" / "data" / "max1b_q50-100
 NODES = 26
 FUEL = 0.5
 #: Constant-q optima [kg] and the free-altitude paths A and B [kg] (docs/studies.md).
-QUOTED_CONSTANT_Q = {50e3: 2579.3, 55e3: 2426.5, 75e3: 2076.8, 100e3: 1895.8}
+QUOTED_CONSTANT_Q = {50e3: 2579.3, 55e3: 2426.5, 75e3: 2076.0, 100e3: 1882.0}
 #: Constant-acceleration schedules [kg] at 1 and 2 m/s^2 (docs/studies.md).
-QUOTED_CONSTANT_A = {1.0: {50e3: 4285.7, 55e3: 4233.9, 75e3: 4243.7, 100e3: 4415.6},
-                     2.0: {50e3: 2914.8, 55e3: 2888.5, 75e3: 2819.6, 100e3: 2894.7}}
-QUOTED_FREE = (1892.2, 1892.2)
+QUOTED_CONSTANT_A = {1.0: {50e3: 4285.7, 55e3: 4233.9, 75e3: 4241.3, 100e3: 4400.1},
+                     2.0: {50e3: 2914.8, 55e3: 2888.5, 75e3: 2817.2, 100e3: 2865.4}}
+QUOTED_FREE = (1869.8, 1869.8)
 DYNAMIC_PRESSURES = (50e3, 55e3, 75e3, 100e3)
 
 
@@ -59,8 +59,8 @@ def test_the_map_is_of_the_current_preset_in_both_modes():
     ds = load_map(MAP)
     assert ds.attrs["vehicle_file_hash"] == ha.Vehicle.from_preset("max1b").file_hash
     assert list(ds["dynamic_pressure"].values) == list(DYNAMIC_PRESSURES)
-    assert ds.sizes["mach"] == 6 and ds.sizes["acceleration"] == 7
-    assert float(ds["acceleration"].max()) == 6.0
+    assert ds.sizes["mach"] == 6 and ds.sizes["acceleration"] == 9
+    assert float(ds["acceleration"].max()) == 8.0
     modes = set(np.asarray(ds["mode"].values).ravel()) - {""}
     assert modes == {"ram", "scram"}
 
@@ -94,11 +94,11 @@ def test_constant_q_optima_agree_and_a_constant_acceleration_is_best_below_100_k
     for a, by_q in constant.items():  # ram mode at the lower q pays at a given acceleration
         assert by_q == pytest.approx(QUOTED_CONSTANT_A[a], abs=0.5)
         assert min(by_q, key=by_q.get) < 100e3
-    # on the envelope the highest q is best (not the paper's finding): by 8.7 %
+    # on the envelope the highest q is best (not the paper's finding): by 9.3 %
     assert min(fuel, key=fuel.get) == 100e3
     envelope_fuel = [fuel[q] for q in DYNAMIC_PRESSURES]
     assert envelope_fuel == sorted(envelope_fuel, reverse=True)  # falls at every step up in q
-    assert fuel[75e3] / fuel[100e3] - 1.0 == pytest.approx(0.0955, abs=0.002)
+    assert fuel[75e3] / fuel[100e3] - 1.0 == pytest.approx(0.1031, abs=0.002)
 
 
 def test_free_altitude_beats_every_constant_q_with_ends_free_or_fixed(surrogate, direct):
