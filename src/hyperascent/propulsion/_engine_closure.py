@@ -144,6 +144,7 @@ import bisect
 import math
 from functools import lru_cache
 
+import numba
 import numpy as np
 
 from hyperascent.chemistry.tables import (
@@ -349,6 +350,8 @@ class DuctClosure:
         self.u = 1.0
         self.walls_on = friction_walls is not None
         self.n_lookups = 0
+        # (T, p, Y bytes, h [J/kg]) of the clipped state observe set last (None: not set)
+        self._clipped_state = None
 
     # ------------------------------------------------------------------ set-up
 
@@ -512,8 +515,13 @@ class DuctClosure:
         if self.walls is not None and self.walls_on:
             u, p, T = float(y[0]), float(y[1]), float(y[2])
             mdot_k = y[3:3 + self.n]
-            Y = np.maximum(mdot_k / mdot_k.sum(), 0.0)
-            self.cf = self.walls.mean_cf(self.s, u, p, T, Y)
+            Y = mdot_k / mdot_k.sum()
+            # One Cantera state (T, p, Y clipped at 0) serves the wall friction here and
+            # the air temperature of ``source`` at the same (T, p, Y) (its enthalpy kept).
+            gas = self.gas
+            gas.TPY = T, p, np.maximum(Y, 0.0)
+            self._clipped_state = (T, p, Y.tobytes(), gas.enthalpy_mass)
+            self.cf = self.walls.mean_cf_from(self.s, u, p, T, gas.cp_mass, gas.cv_mass)
 
     def friction(self, s: float) -> float:
         """Perimeter-mean Fanning cf at the state last observed [-]."""
@@ -525,8 +533,13 @@ class DuctClosure:
         dT_a/dh = 1/((1 - Z) dh_air/dT) on the tabulated h_air(T) (linear between
         its nodes, as :meth:`air_temperature` interpolates); zero outside it.
         """
-        self.gas.TPY = T, p, np.maximum(Y, 0.0)
-        h_air = (self.gas.enthalpy_mass - Z * self.h_fuel) / (1.0 - Z)
+        state = self._clipped_state
+        if state is not None and state[0] == T and state[1] == p and state[2] == Y.tobytes():
+            h = state[3]  # observe set this very state (walls on)
+        else:
+            self.gas.TPY = T, p, np.maximum(Y, 0.0)
+            h = self.gas.enthalpy_mass
+        h_air = (h - Z * self.h_fuel) / (1.0 - Z)
         grid = self.h_air
         j = bisect.bisect_right(grid, h_air) - 1
         if j < 0 or j >= grid.size - 1:
@@ -616,6 +629,11 @@ class WallFriction:
         self._body_x, self._body_arc = -body[:, 0], arc  # increasing -x
         self.x_lip = float(flowpath.stations[1])
         self.width = float(flowpath.width)
+        # the walls of Flowpath.duct_height, as its np.interp calls take them
+        self._cowl_xp = np.ascontiguousarray(-flowpath.cowl_inner[:, 0], dtype=float)
+        self._cowl_zp = np.ascontiguousarray(flowpath.cowl_inner[:, 1], dtype=float)
+        self._side_xp = np.ascontiguousarray(-flowpath.body_side[:, 0], dtype=float)
+        self._side_zp = np.ascontiguousarray(flowpath.body_side[:, 1], dtype=float)
 
     def running_lengths(self, x: float) -> np.ndarray:
         """(body side, cowl, sidewall) running lengths at body x [m]."""
@@ -638,7 +656,56 @@ class WallFriction:
 
     def mean_cf(self, s: float, u: float, p: float, T: float, Y: np.ndarray) -> float:
         """Perimeter mean (w cf_b + w cf_c + 2 h cf_s)/(2 w + 2 h) at duct position s [m]."""
+        self.gas.TPY = T, p, Y
+        return self.mean_cf_from(s, u, p, T, self.gas.cp_mass, self.gas.cv_mass)
+
+    def mean_cf_from(self, s: float, u: float, p: float, T: float, cp: float,
+                     cv: float) -> float:
+        """:meth:`mean_cf` from the edge gas's specific heats (no Cantera call).
+
+        The same arithmetic as :meth:`wall_cf` and :meth:`mean_cf`, for the
+        right-hand side: scalar code, and the cowl and the sidewalls (the same
+        running length from the lip) share one Van Driest II evaluation.
+
+        Parameters
+        ----------
+        s : float
+            Duct position [m].
+        u, p, T : float
+            Edge velocity [m/s], pressure [Pa] and temperature [K].
+        cp, cv : float
+            Specific heats of the edge gas at (T, p) [J/(kg K)].
+
+        Returns
+        -------
+        float
+            Perimeter-mean Fanning cf [-].
+        """
         x = self.x0 - s
-        cf = self.wall_cf(x, u, p, T, Y)
-        w, h = self.width, float(self.flowpath.duct_height(x))
-        return float((w * cf[0] + w * cf[1] + 2.0 * h * cf[2]) / (2.0 * w + 2.0 * h))
+        R = cp - cv
+        gamma = cp / (cp - R)
+        rho = p / (R * T)
+        mu = SUTHERLAND_BETA * T**1.5 / (T + SUTHERLAND_S)  # US 1976 Eq. (51)
+        mach = u / math.sqrt(gamma * R * T)
+        body, h = _wall_geometry(-x, self._body_x, self._body_arc, self._cowl_xp,
+                                 self._cowl_zp, self._side_xp, self._side_zp)
+        lip = max(self.x_lip - x, 1e-6)
+        cf_body = van_driest_ii_cf_scalar(rho * u * body / mu, mach, T,
+                                          self._wall_temperature, 0.89, gamma)
+        cf_lip = van_driest_ii_cf_scalar(rho * u * lip / mu, mach, T,
+                                         self._wall_temperature, 0.89, gamma)
+        w = self.width
+        return (w * cf_body + w * cf_lip + 2.0 * h * cf_lip) / (2.0 * w + 2.0 * h)
+
+
+@numba.njit(cache=True)
+def _wall_geometry(minus_x, body_x, body_arc, cowl_xp, cowl_zp, side_xp, side_zp):
+    """(body-side running length [m], duct height [m]) at body x = -minus_x [m].
+
+    numba's ``np.interp`` is NumPy's algorithm (the same values to the bit), so
+    this is ``running_lengths(x)[0]`` and ``flowpath.duct_height(x)`` without
+    their per-call overhead.
+    """
+    body = np.interp(minus_x, body_x, body_arc)
+    height = np.interp(minus_x, cowl_xp, cowl_zp) - np.interp(minus_x, side_xp, side_zp)
+    return body, height
