@@ -87,6 +87,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import NamedTuple
 
+import numba
 import numpy as np
 
 from hyperascent.gas.thermo import TEMPERATURE_RANGE, ThermallyPerfectGas
@@ -224,6 +225,110 @@ class FrozenThermo:
         return T0, float(p * np.exp((float(gas.s0(T0)) - float(gas.s0(T))) / gas.gas_constant))
 
 
+
+#: Stand-in for the manifold arrays of a plain source (never read).
+_NO_ARRAY = np.zeros(0)
+
+
+@numba.njit(cache=True)
+def _balances(y, u, p, T, mdot, Y, cp, h_k, R, rate, manifold, P, H, A, dA, D_h, cf, q_w,
+              m_add, m_add_Y, m_add_h0, m_add_u, inv_W, constant_pressure):
+    """dy/ds and the (frozen or effective) Mach number squared of the module docstring.
+
+    The arithmetic of :meth:`Quasi1DSystem.derivatives` once the thermo, the
+    source and the geometry are known, compiled: the same operations in the
+    same order (the dot products are BLAS ``ddot`` calls, as NumPy's), so the
+    same bits as the NumPy code it replaces.
+
+    Parameters
+    ----------
+    y : numpy.ndarray
+        State [u, p, T, mdot_1 .. mdot_n (, A)] [SI].
+    u, p, T, mdot : float
+        Velocity [m/s], pressure [Pa], temperature [K], mass flow [kg/s].
+    Y : numpy.ndarray
+        Mass fractions mdot_k/mdot [-].
+    cp, R : float
+        Frozen cp and gas constant [J/(kg K)].
+    h_k : numpy.ndarray
+        Species enthalpies [J/kg].
+    rate : numpy.ndarray
+        dY_k/dt [1/s] (of the manifold source at fixed p and h if ``manifold``).
+    manifold : bool
+        Whether P and H (a :class:`ManifoldSource`) apply.
+    P, H : numpy.ndarray
+        dY_k/dln p [-] and dY_k/dh [kg/J] of a manifold source.
+    A, dA, D_h : float
+        Area [m^2], dA/ds [m], hydraulic diameter [m].
+    cf, q_w : float
+        Fanning friction coefficient [-], wall heat flux [W/m^2].
+    m_add, m_add_h0, m_add_u : float
+        Added mass [kg/(m s)], its total enthalpy [W/m] and axial momentum [N/m].
+    m_add_Y : numpy.ndarray
+        sum_j mdot'_j Y_j [kg/(m s)].
+    inv_W : numpy.ndarray
+        1/W_k [kmol/kg].
+    constant_pressure : bool
+        dp/ds = 0, the area an unknown.
+
+    Returns
+    -------
+    out : numpy.ndarray
+        dy/ds [SI per metre].
+    mach2 : float
+        M^2 (M_e^2 with a manifold source and the momentum equation) [-].
+    """
+    n = Y.size
+    rho = p / (R * T)
+    h = np.dot(h_k, Y)
+    dmdot_k = (mdot / u) * rate + m_add_Y
+    dY = (dmdot_k - Y * m_add) / mdot
+    F = -2.0 * cf / D_h * rho * u * u + (m_add_u - m_add * u) / A
+    Q = (m_add_h0 - m_add * (h + 0.5 * u * u) - q_w * 4.0 * A / D_h) / mdot
+    sum_inv = np.dot(Y, inv_W)
+    mach2 = u * u * (cp - R) / (cp * R * T)
+    # dY/ds = dY + b du/ds (b = 0 without a manifold source; module docstring)
+    has_b = False
+    extra = dY
+    b = dY
+    if manifold:
+        if constant_pressure:
+            extra = H * (Q - u * F / (rho * u))
+        else:
+            extra = P * (F / p) + H * Q
+            b = -P * (rho * u / p) - H * u
+            has_b = True
+        dY = dY + extra
+    dlnR = np.dot(dY, inv_W) / sum_inv if n > 1 else 0.0
+    X = Q - np.dot(h_k, dY)
+    out = np.empty_like(y)
+    if constant_pressure:
+        du = F / (rho * u)
+        dT = (X - u * du) / cp
+        dlnrho = -dT / T - dlnR
+        out[3 + n] = A * (m_add / mdot - dlnrho - du / u)
+        dp = 0.0
+    else:
+        rhs = m_add / mdot - dA / A + dlnR - F / p + X / (cp * T)
+        if not has_b:
+            du = u / (1.0 - mach2) * rhs
+        else:
+            dlnR_b = np.dot(b, inv_W) / sum_inv
+            X_b = np.dot(h_k, b)
+            mach2 = mach2 + u * dlnR_b - u * X_b / (cp * T)  # effective M^2
+            du = u / (1.0 - mach2) * rhs
+            extra = extra + b * du
+            X -= X_b * du
+        dp = F - rho * u * du
+        dT = (X - u * du) / cp
+    out[0], out[1], out[2] = du, dp, dT
+    if manifold:
+        out[3:3 + n] = dmdot_k + mdot * extra
+    else:
+        out[3:3 + n] = dmdot_k
+    return out, mach2
+
+
 class StepBudgetError(RuntimeError):
     """The integration spent its budget of right-hand sides (a collapsed step size)."""
 
@@ -270,6 +375,7 @@ class Quasi1DSystem:
         self.n_rhs = 0
         self.window = (-np.inf, np.inf)
         self.manifold = False  # set once a ManifoldSource has been seen
+        self._inv_W = self._inverse_molar_masses()
 
     def set_window(self, start: float, end: float) -> None:
         """Integrate over [start, end] next: the geometry, wall and injection functions.
@@ -297,7 +403,6 @@ class Quasi1DSystem:
         mdot = float(mdot_k.sum())
         Y = mdot_k / mdot
         cp, h_k, R, source = self.thermo.evaluate(T, p, Y)
-        rho = p / (R * T)
         sw = min(max(s, self.window[0]), self.window[1])
         if self.constant_pressure:
             A, dA = float(y[3 + n]), 0.0
@@ -309,54 +414,20 @@ class Quasi1DSystem:
         cf = self.friction_coefficient(sw)
         q_w = self.wall_heat_flux(sw)
         m_add, m_add_Y, m_add_h0, m_add_u = self.injection(sw)
-        h = float(np.dot(h_k, Y))
         manifold = isinstance(source, ManifoldSource)
-        rate = source.rate if manifold else source
-        dmdot_k = (mdot / u) * rate + m_add_Y
-        dY = (dmdot_k - Y * m_add) / mdot
-        F = -2.0 * cf / D_h * rho * u * u + (m_add_u - m_add * u) / A
-        Q = (m_add_h0 - m_add * (h + 0.5 * u * u) - q_w * 4.0 * A / D_h) / mdot
-        inv_W = self._inverse_molar_masses()
-        sum_inv = float(np.dot(Y, inv_W))
-        mach2 = u * u * (cp - R) / (cp * R * T)
-        # dY/ds = dY + b du/ds (b = 0 without a manifold source; module docstring)
-        b = None
         if manifold:
             self.manifold = True
-            P, H = source.per_log_pressure, source.per_enthalpy
-            if self.constant_pressure:
-                extra = H * (Q - u * F / (rho * u))
-            else:
-                extra = P * (F / p) + H * Q
-                b = -P * (rho * u / p) - H * u
-            dY = dY + extra
-        dlnR = float(np.dot(dY, inv_W) / sum_inv) if self.n > 1 else 0.0
-        X = Q - float(np.dot(h_k, dY))
-        out = np.empty_like(y)
-        if self.constant_pressure:
-            du = F / (rho * u)
-            dT = (X - u * du) / cp
-            dlnrho = -dT / T - dlnR
-            out[3 + n] = A * (m_add / mdot - dlnrho - du / u)
-            dp = 0.0
+            rate, P, H = source.rate, source.per_log_pressure, source.per_enthalpy
         else:
-            rhs = m_add / mdot - dA / A + dlnR - F / p + X / (cp * T)
-            if b is None:
-                du = u / (1.0 - mach2) * rhs
-            else:
-                dlnR_b = float(np.dot(b, inv_W)) / sum_inv
-                X_b = float(np.dot(h_k, b))
-                mach2 = mach2 + u * dlnR_b - u * X_b / (cp * T)  # effective M^2
-                du = u / (1.0 - mach2) * rhs
-                extra = extra + b * du
-                dY = dY + b * du
-                dlnR += dlnR_b * du
-                X -= X_b * du
-            dp = F - rho * u * du
-            dT = (X - u * du) / cp
-        out[0], out[1], out[2] = du, dp, dT
-        out[3:3 + n] = dmdot_k + mdot * extra if manifold else dmdot_k
-        return out, mach2
+            rate, P, H = source, _NO_ARRAY, _NO_ARRAY
+        try:
+            return _balances(
+                y, u, p, T, mdot, Y, float(cp), h_k, float(R), rate, manifold, P, H,
+                float(A), float(dA), float(D_h), float(cf), float(q_w), float(m_add),
+                np.asarray(m_add_Y, dtype=float), float(m_add_h0), float(m_add_u),
+                self._inv_W, self.constant_pressure)
+        except ZeroDivisionError:  # the message of the float arithmetic it replaces
+            raise ZeroDivisionError("float division by zero") from None
 
     def __call__(self, s: float, y: np.ndarray) -> np.ndarray:
         """dy/ds [SI per metre]."""
