@@ -161,7 +161,7 @@ from hyperascent.constants import (
 from hyperascent.errors import InputError, require_in_range
 from hyperascent.gas._friction_kernels import van_driest_ii_cf_scalar
 from hyperascent.gas.mechanism import solution
-from hyperascent.propulsion._flamelet_kernel import flamelet_source
+from hyperascent.propulsion._flamelet_kernel import flamelet_source, flamelet_source_along
 from hyperascent.propulsion._quasi1d import ManifoldSource
 
 __all__ = [
@@ -564,10 +564,16 @@ class DuctClosure:
             return np.zeros(self.n)
         T_a, dT_a_dh = self.air_temperature_slope(T, p, Y, Z)
         self.n_lookups += 1
-        rate, per_p, per_t, _ = flamelet_source(
-            self.node_weights(x), self.node_weight_slope(x), math.log(p), T_a,
-            float(Y[self.i_h2o]), self.seed, self.u, self._log_p, self._t_air, self._progress,
-            self._h2o_eq, self._rate, self._slope, self._y_nodes)
+        if self.x_nodes.size >= 2:  # the weights and the lookup in one compiled call
+            rate, per_p, per_t, _ = flamelet_source_along(
+                x, self.x_nodes, self.weights, math.log(p), T_a, float(Y[self.i_h2o]),
+                self.seed, self.u, self._log_p, self._t_air, self._progress, self._h2o_eq,
+                self._rate, self._slope, self._y_nodes)
+        else:
+            rate, per_p, per_t, _ = flamelet_source(
+                self.node_weights(x), self.node_weight_slope(x), math.log(p), T_a,
+                float(Y[self.i_h2o]), self.seed, self.u, self._log_p, self._t_air,
+                self._progress, self._h2o_eq, self._rate, self._slope, self._y_nodes)
         return ManifoldSource(rate, per_p, per_t * dT_a_dh)
 
     def manifold_at(self, s: float, p: float, h: float, Y: np.ndarray) -> np.ndarray:

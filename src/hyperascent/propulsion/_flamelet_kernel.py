@@ -168,3 +168,31 @@ def flamelet_source(w, dw, log_p, t_air, y_h2o, seed, u, log_p_grid, t_air_grid,
         per_p[n] -= slope[n] * c * eq_p / mean_eq
         per_t[n] -= slope[n] * c * eq_t / mean_eq
     return rate_out, per_p, per_t, manifold
+
+
+@numba.njit(cache=True)
+def node_weights_at(x, x_nodes, weights):
+    """Mixture-fraction node weights w_i(x) [-] and their slope dw_i/dx [1/m] at x [m].
+
+    Linear in x between the rows of ``weights`` (one per entry of the ascending
+    ``x_nodes``, at least two), the last row and zero slope from the last node
+    on: :meth:`~._engine_closure.DuctClosure.node_weights` and
+    :meth:`~._engine_closure.DuctClosure.node_weight_slope`, the same
+    arithmetic.
+    """
+    n = x_nodes.size
+    if x >= x_nodes[n - 1]:
+        return weights[n - 1], np.zeros(weights.shape[1])
+    j = min(max(np.searchsorted(x_nodes, x, side="right") - 1, 0), n - 2)
+    width = x_nodes[j + 1] - x_nodes[j]
+    t = (x - x_nodes[j]) / width
+    return (1.0 - t) * weights[j] + t * weights[j + 1], (weights[j + 1] - weights[j]) / width
+
+
+@numba.njit(cache=True)
+def flamelet_source_along(x, x_nodes, weights, log_p, t_air, y_h2o, seed, u, log_p_grid,
+                          t_air_grid, progress, h2o_eq, rate_table, slope_table, y_nodes):
+    """:func:`flamelet_source` with the node weights of :func:`node_weights_at` at x [m]."""
+    w, dw = node_weights_at(x, x_nodes, weights)
+    return flamelet_source(w, dw, log_p, t_air, y_h2o, seed, u, log_p_grid, t_air_grid,
+                           progress, h2o_eq, rate_table, slope_table, y_nodes)

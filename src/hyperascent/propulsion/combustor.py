@@ -41,6 +41,7 @@ import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 from scipy.integrate import solve_ivp
 
@@ -202,6 +203,24 @@ class MassAddition:
                    mass_fractions=Y)
 
 
+@numba.njit(cache=True)
+def _height(s, knots, heights):
+    """h(s) [m]: ``np.interp`` (numba's is NumPy's algorithm: the same bits)."""
+    return np.interp(s, knots, heights)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _height_and_slope(s, knots, heights):
+    """(h(s) [m], dh/ds [-]) of :class:`DuctArea`; the slope of the segment downstream at a knot.
+
+    The segment as ``np.searchsorted(knots, s, side="right") - 1`` clamped to
+    the table, the slope in NumPy's float semantics (no error on a zero width).
+    """
+    i = min(max(np.searchsorted(knots, s, side="right") - 1, 0), knots.size - 2)
+    slope = (heights[i + 1] - heights[i]) / (knots[i + 1] - knots[i])
+    return np.interp(s, knots, heights), slope
+
+
 @dataclass(frozen=True, eq=False)
 class DuctArea:
     """A duct of rectangular section, piecewise linear in height: A(s) = w h(s).
@@ -225,19 +244,19 @@ class DuctArea:
     width: float
     start_x: float
 
-    def _segment(self, s: float) -> int:
-        i = int(np.searchsorted(self.knots, s, side="right")) - 1
-        return min(max(i, 0), len(self.knots) - 2)
+    def __post_init__(self):
+        # float64, contiguous: the arrays the compiled lookups take
+        object.__setattr__(self, "_knots", np.ascontiguousarray(self.knots, dtype=float))
+        object.__setattr__(self, "_heights", np.ascontiguousarray(self.heights, dtype=float))
 
     def height(self, s: float) -> float:
         """Duct height h(s) [m] (linear between knots)."""
-        return float(np.interp(s, self.knots, self.heights))
+        return _height(float(s), self._knots, self._heights)
 
     def __call__(self, s: float) -> tuple[float, float]:
         """Return (A [m^2], dA/ds [m]) at s [m]; at a knot, the slope of the downstream segment."""
-        i = self._segment(s)
-        slope = (self.heights[i + 1] - self.heights[i]) / (self.knots[i + 1] - self.knots[i])
-        return self.width * self.height(s), self.width * float(slope)
+        h, slope = _height_and_slope(float(s), self._knots, self._heights)
+        return self.width * h, self.width * slope
 
     def hydraulic_diameter(self, s: float) -> float:
         """D_h = 4A/P_w = 2 w h/(w + h) of the rectangular section [m]."""
