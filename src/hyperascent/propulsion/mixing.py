@@ -249,9 +249,12 @@ def _periodic_gaussian(u: np.ndarray, sigma: float, period: float) -> np.ndarray
     if ratio < 0.5:
         u = u - period * np.round(u / period)  # into [-period/2, period/2]
         count = math.ceil(8.0 * ratio) + 1
+        # all images at once (image n along the first axis), summed in the order n = -count..count
+        shifts = (np.arange(-count, count + 1) * period).reshape((-1,) + (1,) * np.ndim(u))
+        terms = np.exp(-0.5 * ((u - shifts) / sigma) ** 2)
         total = np.zeros_like(u)
-        for n in range(-count, count + 1):
-            total += np.exp(-0.5 * ((u - n * period) / sigma) ** 2)
+        for term in terms:
+            total += term
         return total
     # Poisson summation:
     # (sqrt(2 pi) sigma/L) [1 + 2 sum_m exp(-2 pi^2 m^2 sigma^2/L^2) cos(2 pi m u/L)]
@@ -704,10 +707,14 @@ class JetInCrossflow:
         kappa = self.aspect_ratio
         q = self.jet_mass_flow / (2.0 * math.pi * self.mass_flux)  # A sigma_y sigma_z [m^2]
 
+        peaks = {}  # sigma_y -> peak: the bracket's ends are evaluated again by brentq
+
         def peak(sigma_y: float) -> float:
-            amplitude = q / (kappa * sigma_y**2)
-            f_z = float(self._profile_z(np.asarray(self.jet_positions[0]), kappa * sigma_y))
-            return amplitude * self._peak_y(y_c, sigma_y) * f_z
+            if sigma_y not in peaks:
+                amplitude = q / (kappa * sigma_y**2)
+                f_z = float(self._profile_z(np.asarray(self.jet_positions[0]), kappa * sigma_y))
+                peaks[sigma_y] = amplitude * self._peak_y(y_c, sigma_y) * f_z
+            return peaks[sigma_y]
 
         sigma_y = math.sqrt(q / (kappa * z_c))
         if peak(sigma_y) > 1.0:
