@@ -161,7 +161,11 @@ from hyperascent.constants import (
 from hyperascent.errors import InputError, require_in_range
 from hyperascent.gas._friction_kernels import van_driest_ii_cf_scalar
 from hyperascent.gas.mechanism import solution
-from hyperascent.propulsion._flamelet_kernel import flamelet_source, flamelet_source_along
+from hyperascent.propulsion._flamelet_kernel import (
+    air_temperature_at,
+    flamelet_source,
+    manifold_source_along,
+)
 from hyperascent.propulsion._quasi1d import ManifoldSource
 
 __all__ = [
@@ -533,19 +537,16 @@ class DuctClosure:
         dT_a/dh = 1/((1 - Z) dh_air/dT) on the tabulated h_air(T) (linear between
         its nodes, as :meth:`air_temperature` interpolates); zero outside it.
         """
+        h_air = (self._clipped_enthalpy(T, p, Y) - Z * self.h_fuel) / (1.0 - Z)
+        return air_temperature_at(h_air, 1.0 - Z, self.h_air, self.T_grid)
+
+    def _clipped_enthalpy(self, T: float, p: float, Y: np.ndarray) -> float:
+        """h(T, p, max(Y, 0)) [J/kg]: the one observe kept if it set this state, else Cantera's."""
         state = self._clipped_state
         if state is not None and state[0] == T and state[1] == p and state[2] == Y.tobytes():
-            h = state[3]  # observe set this very state (walls on)
-        else:
-            self.gas.TPY = T, p, np.maximum(Y, 0.0)
-            h = self.gas.enthalpy_mass
-        h_air = (h - Z * self.h_fuel) / (1.0 - Z)
-        grid = self.h_air
-        j = bisect.bisect_right(grid, h_air) - 1
-        if j < 0 or j >= grid.size - 1:
-            return float(np.interp(h_air, grid, self.T_grid)), 0.0
-        slope = (self.T_grid[j + 1] - self.T_grid[j]) / (grid[j + 1] - grid[j])
-        return float(self.T_grid[j] + slope * (h_air - grid[j])), slope / (1.0 - Z)
+            return state[3]  # observe set this very state (walls on)
+        self.gas.TPY = T, p, np.maximum(Y, 0.0)
+        return self.gas.enthalpy_mass
 
     def source(self, T: float, p: float, Y: np.ndarray) -> ManifoldSource | np.ndarray:
         """Source of the section-mean composition on the manifold at the observed position.
@@ -562,18 +563,18 @@ class DuctClosure:
         Z = self.mixture_fraction(Y)
         if Z <= 0.0:
             return np.zeros(self.n)
-        T_a, dT_a_dh = self.air_temperature_slope(T, p, Y, Z)
+        h_air = (self._clipped_enthalpy(T, p, Y) - Z * self.h_fuel) / (1.0 - Z)
         self.n_lookups += 1
-        if self.x_nodes.size >= 2:  # the weights and the lookup in one compiled call
-            rate, per_p, per_t, _ = flamelet_source_along(
-                x, self.x_nodes, self.weights, math.log(p), T_a, float(Y[self.i_h2o]),
-                self.seed, self.u, self._log_p, self._t_air, self._progress, self._h2o_eq,
-                self._rate, self._slope, self._y_nodes)
-        else:
-            rate, per_p, per_t, _ = flamelet_source(
-                self.node_weights(x), self.node_weight_slope(x), math.log(p), T_a,
-                float(Y[self.i_h2o]), self.seed, self.u, self._log_p, self._t_air,
-                self._progress, self._h2o_eq, self._rate, self._slope, self._y_nodes)
+        if self.x_nodes.size >= 2:  # air temperature, weights and lookup in one compiled call
+            return ManifoldSource(*manifold_source_along(
+                x, self.x_nodes, self.weights, h_air, 1.0 - Z, self.h_air, self.T_grid,
+                math.log(p), float(Y[self.i_h2o]), self.seed, self.u, self._log_p, self._t_air,
+                self._progress, self._h2o_eq, self._rate, self._slope, self._y_nodes))
+        T_a, dT_a_dh = air_temperature_at(h_air, 1.0 - Z, self.h_air, self.T_grid)
+        rate, per_p, per_t, _ = flamelet_source(
+            self.node_weights(x), self.node_weight_slope(x), math.log(p), T_a,
+            float(Y[self.i_h2o]), self.seed, self.u, self._log_p, self._t_air,
+            self._progress, self._h2o_eq, self._rate, self._slope, self._y_nodes)
         return ManifoldSource(rate, per_p, per_t * dT_a_dh)
 
     def manifold_at(self, s: float, p: float, h: float, Y: np.ndarray) -> np.ndarray:

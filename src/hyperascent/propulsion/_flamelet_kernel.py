@@ -196,3 +196,36 @@ def flamelet_source_along(x, x_nodes, weights, log_p, t_air, y_h2o, seed, u, log
     w, dw = node_weights_at(x, x_nodes, weights)
     return flamelet_source(w, dw, log_p, t_air, y_h2o, seed, u, log_p_grid, t_air_grid,
                            progress, h2o_eq, rate_table, slope_table, y_nodes)
+
+
+@numba.njit(cache=True)
+def air_temperature_at(h_air, one_minus_z, h_air_grid, t_grid):
+    """(T_a [K], dT_a/dh [K kg/J]) from the air enthalpy h_air [J/kg] at fixed Z.
+
+    Linear in h_air between the nodes of the tabulated h_air(T) (``np.interp``
+    and zero slope outside it): dT_a/dh = (dT/dh_air)/(1 - Z), ``one_minus_z``
+    being 1 - Z [-] (non-zero: the caller has divided by it). The arithmetic of
+    :meth:`~._engine_closure.DuctClosure.air_temperature_slope`.
+    """
+    j = np.searchsorted(h_air_grid, h_air, side="right") - 1
+    if j < 0 or j >= h_air_grid.size - 1:
+        return np.interp(h_air, h_air_grid, t_grid), 0.0
+    slope = (t_grid[j + 1] - t_grid[j]) / (h_air_grid[j + 1] - h_air_grid[j])
+    return t_grid[j] + slope * (h_air - h_air_grid[j]), slope / one_minus_z
+
+
+@numba.njit(cache=True)
+def manifold_source_along(x, x_nodes, weights, h_air, one_minus_z, h_air_grid, t_grid, log_p,
+                          y_h2o, seed, u, log_p_grid, t_air_grid, progress, h2o_eq, rate_table,
+                          slope_table, y_nodes):
+    """(rate, P, H) of the manifold source at x [m] downstream and air enthalpy h_air [J/kg].
+
+    :func:`air_temperature_at` then :func:`flamelet_source_along`, with the
+    air-temperature derivative turned into the enthalpy one,
+    H_k = G_k dT_a/dh [kg/J].
+    """
+    t_air, dt_dh = air_temperature_at(h_air, one_minus_z, h_air_grid, t_grid)
+    rate, per_p, per_t, _ = flamelet_source_along(
+        x, x_nodes, weights, log_p, t_air, y_h2o, seed, u, log_p_grid, t_air_grid, progress,
+        h2o_eq, rate_table, slope_table, y_nodes)
+    return rate, per_p, per_t * dt_dh
