@@ -671,8 +671,8 @@ class WallFriction:
         """:meth:`mean_cf` from the edge gas's specific heats (no Cantera call).
 
         The same arithmetic as :meth:`wall_cf` and :meth:`mean_cf`, for the
-        right-hand side: scalar code, and the cowl and the sidewalls (the same
-        running length from the lip) share one Van Driest II evaluation.
+        right-hand side: one compiled call, in which the cowl and the sidewalls
+        (the same running length from the lip) share one Van Driest II evaluation.
 
         Parameters
         ----------
@@ -688,31 +688,35 @@ class WallFriction:
         float
             Perimeter-mean Fanning cf [-].
         """
-        x = self.x0 - s
-        R = cp - cv
-        gamma = cp / (cp - R)
-        rho = p / (R * T)
-        mu = SUTHERLAND_BETA * T**1.5 / (T + SUTHERLAND_S)  # US 1976 Eq. (51)
-        mach = u / math.sqrt(gamma * R * T)
-        body, h = _wall_geometry(-x, self._body_x, self._body_arc, self._cowl_xp,
-                                 self._cowl_zp, self._side_xp, self._side_zp)
-        lip = max(self.x_lip - x, 1e-6)
-        cf_body = van_driest_ii_cf_scalar(rho * u * body / mu, mach, T,
-                                          self._wall_temperature, 0.89, gamma)
-        cf_lip = van_driest_ii_cf_scalar(rho * u * lip / mu, mach, T,
-                                         self._wall_temperature, 0.89, gamma)
-        w = self.width
-        return (w * cf_body + w * cf_lip + 2.0 * h * cf_lip) / (2.0 * w + 2.0 * h)
+        try:
+            return _mean_cf(self.x0 - s, u, p, T, cp, cv, self.width, self.x_lip,
+                            self._wall_temperature, SUTHERLAND_BETA, SUTHERLAND_S,
+                            self._body_x, self._body_arc, self._cowl_xp, self._cowl_zp,
+                            self._side_xp, self._side_zp)
+        except ZeroDivisionError:  # the message of the float arithmetic it replaces
+            raise ZeroDivisionError("float division by zero") from None
 
 
 @numba.njit(cache=True)
-def _wall_geometry(minus_x, body_x, body_arc, cowl_xp, cowl_zp, side_xp, side_zp):
-    """(body-side running length [m], duct height [m]) at body x = -minus_x [m].
+def _mean_cf(x, u, p, T, cp, cv, width, x_lip, wall_temperature, sutherland_beta, sutherland_s,
+             body_x, body_arc, cowl_xp, cowl_zp, side_xp, side_zp):
+    """Perimeter-mean Van Driest II cf at body x [m] (:meth:`WallFriction.mean_cf_from`) [-].
 
-    numba's ``np.interp`` is NumPy's algorithm (the same values to the bit), so
-    this is ``running_lengths(x)[0]`` and ``flowpath.duct_height(x)`` without
-    their per-call overhead.
+    The arithmetic of :meth:`WallFriction.wall_cf` and :meth:`WallFriction.mean_cf`
+    in the same order (numba's ``np.interp`` is NumPy's algorithm, ``**`` and
+    ``sqrt`` the C library's, as Python's); the running lengths and the duct
+    height of ``running_lengths`` and ``Flowpath.duct_height`` from the wall
+    polylines (x negated, as those take them).
     """
-    body = np.interp(minus_x, body_x, body_arc)
-    height = np.interp(minus_x, cowl_xp, cowl_zp) - np.interp(minus_x, side_xp, side_zp)
-    return body, height
+    R = cp - cv
+    gamma = cp / (cp - R)
+    rho = p / (R * T)
+    mu = sutherland_beta * T**1.5 / (T + sutherland_s)  # US 1976 Eq. (51)
+    mach = u / math.sqrt(gamma * R * T)
+    body = np.interp(-x, body_x, body_arc)
+    h = np.interp(-x, cowl_xp, cowl_zp) - np.interp(-x, side_xp, side_zp)
+    lip = max(x_lip - x, 1e-6)
+    # Van Driest II (gas.friction.van_driest_ii_cf, recovery factor 0.89), unchecked kernel
+    cf_body = van_driest_ii_cf_scalar(rho * u * body / mu, mach, T, wall_temperature, 0.89, gamma)
+    cf_lip = van_driest_ii_cf_scalar(rho * u * lip / mu, mach, T, wall_temperature, 0.89, gamma)
+    return (width * cf_body + width * cf_lip + 2.0 * h * cf_lip) / (2.0 * width + 2.0 * h)
