@@ -4,13 +4,13 @@ The paper's §IV.D (Figs. 16-19) flies MAX-1B from Mach 4.5 to 7 through the
 ram-scram transition and finds: a lower dynamic pressure keeps the engine in ram
 mode to a higher Mach number; the best constant q is below 100 kPa (55 kPa);
 free altitude beats every constant q, also with both ends held at 100 kPa. This
-map (q = 50, 55, 75, 100 kPa x Mach 4.5:7:6 x a 0:8:9 x fuel 0.3, 0.5, both
+map (q = 50, 55, 60, 75, 100 kPa x Mach 4.5:7:6 x a 0:8:9 x fuel 0.3, 0.5, both
 engine modes; the ram-mode isolator with its friction, session 10; extended from
 a <= 4 to a <= 6 m/s^2 in session 11, by the paper's best q, 55 kPa, in session
-12, and to a <= 8 m/s^2 in session 13) lets us check those findings with the
+12, to a <= 8 m/s^2 and by 60 kPa in session 13) lets us check those findings with the
 numbers docs/studies.md quotes (26 nodes evenly spaced in Mach number, tanks
 half full at Mach 4.5). On it the best constant q is below 100 kPa at a
-constant 1 or 2 m/s^2 (55 and 75 kPa) but not on the envelope, where 100 kPa burns 9.3 % less
+constant 1 or 2 m/s^2 (60 and 75 kPa) but not on the envelope, where 100 kPa burns 9.3 % less
 than 75 kPa: the envelope grows with q faster than ram mode's advantage at
 low q (the paper finds the opposite for its MAX-1B, 55 kPa best).
 """
@@ -31,12 +31,16 @@ MAP = Path(__file__).resolve().parents[3] / "examples" / "data" / "max1b_q50-100
 NODES = 26
 FUEL = 0.5
 #: Constant-q optima [kg] and the free-altitude paths A and B [kg] (docs/studies.md).
-QUOTED_CONSTANT_Q = {50e3: 2579.3, 55e3: 2426.5, 75e3: 2076.0, 100e3: 1882.0}
+QUOTED_CONSTANT_Q = {50e3: 2579.3, 55e3: 2426.5, 60e3: 2343.8, 75e3: 2076.0, 100e3: 1882.0}
 #: Constant-acceleration schedules [kg] at 1 and 2 m/s^2 (docs/studies.md).
-QUOTED_CONSTANT_A = {1.0: {50e3: 4285.7, 55e3: 4233.9, 75e3: 4241.3, 100e3: 4400.1},
-                     2.0: {50e3: 2914.8, 55e3: 2888.5, 75e3: 2817.2, 100e3: 2865.4}}
-QUOTED_FREE = (1869.8, 1869.8)
-DYNAMIC_PRESSURES = (50e3, 55e3, 75e3, 100e3)
+QUOTED_CONSTANT_A = {1.0: {50e3: 4285.7, 55e3: 4233.9, 60e3: 4226.3, 75e3: 4241.3,
+                           100e3: 4400.1},
+                     2.0: {50e3: 2914.8, 55e3: 2888.5, 60e3: 2877.8, 75e3: 2817.2,
+                           100e3: 2865.4}}
+#: Free altitude is the surrogate's between grid q: a trim on path A at Mach 5.8, 92.4 kPa
+#: burns 14 % more than the surrogate says there (docs/studies.md); pinned, not trusted.
+QUOTED_FREE = (1824.1, 1824.1)
+DYNAMIC_PRESSURES = (50e3, 55e3, 60e3, 75e3, 100e3)
 
 
 @pytest.fixture(scope="module")
@@ -66,15 +70,15 @@ def test_the_map_is_of_the_current_preset_in_both_modes():
 
 
 def test_a_lower_dynamic_pressure_keeps_ram_mode_to_a_higher_mach_number():
-    """At a = 1 m/s^2, half tanks: ram at every Mach number at 50 and 55 kPa; scram from Mach
+    """At a = 1 m/s^2, half tanks: ram at every Mach number at 50, 55, 60 kPa; scram from Mach
     5.5 on at 75 kPa (the paper's §IV.D: less air, more ER for the same thrust, thermal
     choking)."""
     line = load_map(MAP).sel(fuel_fraction=0.5, acceleration=1.0)
     ram = {q: [str(m) == "ram" for m in line["mode"].sel(dynamic_pressure=q).values]
            for q in DYNAMIC_PRESSURES}
-    assert all(ram[50e3][1:]) and all(ram[55e3][1:])
+    assert all(ram[50e3][1:]) and all(ram[55e3][1:]) and all(ram[60e3][1:])
     last_ram = {q: max(i for i, r in enumerate(flags) if r) for q, flags in ram.items()}
-    assert last_ram[50e3] >= last_ram[55e3] > last_ram[75e3] >= last_ram[100e3]
+    assert last_ram[50e3] >= last_ram[55e3] >= last_ram[60e3] > last_ram[75e3] >= last_ram[100e3]
 
 
 def test_constant_q_optima_agree_and_a_constant_acceleration_is_best_below_100_kpa(surrogate,
@@ -101,8 +105,12 @@ def test_constant_q_optima_agree_and_a_constant_acceleration_is_best_below_100_k
     assert fuel[75e3] / fuel[100e3] - 1.0 == pytest.approx(0.1031, abs=0.002)
 
 
-def test_free_altitude_beats_every_constant_q_with_ends_free_or_fixed(surrogate, direct):
-    """Trajectories A (ends free) and B (both ends at 100 kPa) of the paper's Fig. 19."""
+def test_free_altitude_on_the_surrogate_with_ends_free_or_fixed(surrogate, direct):
+    """Trajectories A (ends free) and B (both ends at 100 kPa) of the paper's Fig. 19.
+
+    On the surrogate they burn less than every constant q and hold their constraints;
+    the gain is the spline's between the grid's q lines (QUOTED_FREE), not the vehicle's.
+    """
     constant = min(path.fuel_used for path in direct.values())
     a = run(surrogate, "free", "direct", dynamic_pressure_bounds=(50e3, 100e3))
     b = run(surrogate, "free", "direct", dynamic_pressure_bounds=(50e3, 100e3),
