@@ -97,8 +97,8 @@ PAPER_STUDIES = {
     "dynamic-pressure": PaperStudy(
         "dynamic-pressure", "MAX-1B, Mach 4.5 -> 7 through the ram-scram transition at 11 "
         "dynamic pressures 50-100 kPa, free altitude A and B (Figs. 16-19)", "max1b",
-        # a to 8 m/s^2: at 100 kPa the envelope passes 6 m/s^2 from Mach 5.5 (docs/studies.md)
-        StudyGrid(mach=_axis(4.5, 7.0, 6), acceleration=_axis(0.0, 8.0, 9),
+        # a to 10 m/s^2: at 100 kPa the envelope reaches 9 m/s^2 (docs/studies.md)
+        StudyGrid(mach=_axis(4.5, 7.0, 6), acceleration=_axis(0.0, 10.0, 11),
                   fuel_fraction=(0.3, 0.5), dynamic_pressure=_axis(50e3, 100e3, 11),
                   fuel_fraction_start=0.5, nodes=26, simulation_nodes=6,
                   constant_accelerations=(1.0, 2.0), engine_mode="auto", stop_at_limit=True,

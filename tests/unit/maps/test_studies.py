@@ -102,8 +102,8 @@ def test_the_paper_studies_are_the_papers_grids():
     assert len(figure17.dynamic_pressures) == 11 and figure17.engine_mode == "auto"
     assert figure17.dynamic_pressures[1] == pytest.approx(55e3)
     assert figure17.free_altitude_bounds == (50e3, 100e3)
-    # taller than the paper's a <= 6 m/s^2: our 100 kPa envelope passes it (docs/studies.md)
-    assert figure17.acceleration[-1] == 8.0 and figure17.points == 1188
+    # taller than the paper's a <= 6 m/s^2: our 100 kPa envelope reaches 9 m/s^2 (docs/studies.md)
+    assert figure17.acceleration[-1] == 10.0 and figure17.points == 1452
     # another q keeps the paper's tank load where it has one
     changed = PAPER_STUDIES["table2"].with_grid(dynamic_pressure=(50e3, 60e3, 100e3))
     assert changed.grid.fuel_fraction_starts == (0.7, 0.7, 1.0)

@@ -4,10 +4,10 @@ The paper's §IV.D (Figs. 16-19) flies MAX-1B from Mach 4.5 to 7 through the
 ram-scram transition and finds: a lower dynamic pressure keeps the engine in ram
 mode to a higher Mach number; the best constant q is below 100 kPa (55 kPa);
 free altitude beats every constant q, also with both ends held at 100 kPa. This
-map (q = 50, 55, 60, 75, 100 kPa x Mach 4.5:7:6 x a 0:8:9 x fuel 0.3, 0.5, both
+map (q = 50, 55, 60, 75, 100 kPa x Mach 4.5:7:6 x a 0:10:11 x fuel 0.3, 0.5, both
 engine modes; the ram-mode isolator with its friction, session 10; extended from
 a <= 4 to a <= 6 m/s^2 in session 11, by the paper's best q, 55 kPa, in session
-12, to a <= 8 m/s^2 and by 60 kPa in session 13) lets us check those findings with the
+12, to a <= 10 m/s^2 and by 60 kPa in session 13) lets us check those findings with the
 numbers docs/studies.md quotes (26 nodes evenly spaced in Mach number, tanks
 half full at Mach 4.5). On it the best constant q is below 100 kPa at a
 constant 1 or 2 m/s^2 (60 and 75 kPa) but not on the envelope, where 100 kPa burns 9.3 % less
@@ -31,15 +31,15 @@ MAP = Path(__file__).resolve().parents[3] / "examples" / "data" / "max1b_q50-100
 NODES = 26
 FUEL = 0.5
 #: Constant-q optima [kg] and the free-altitude paths A and B [kg] (docs/studies.md).
-QUOTED_CONSTANT_Q = {50e3: 2579.3, 55e3: 2426.5, 60e3: 2343.8, 75e3: 2076.0, 100e3: 1882.0}
+QUOTED_CONSTANT_Q = {50e3: 2579.3, 55e3: 2426.5, 60e3: 2343.8, 75e3: 2076.0, 100e3: 1883.5}
 #: Constant-acceleration schedules [kg] at 1 and 2 m/s^2 (docs/studies.md).
 QUOTED_CONSTANT_A = {1.0: {50e3: 4285.7, 55e3: 4233.9, 60e3: 4226.3, 75e3: 4241.3,
                            100e3: 4400.1},
                      2.0: {50e3: 2914.8, 55e3: 2888.5, 60e3: 2877.8, 75e3: 2817.2,
-                           100e3: 2865.4}}
+                           100e3: 2859.1}}
 #: Free altitude is the surrogate's between grid q: a trim on path A at Mach 5.8, 92.4 kPa
 #: burns 14 % more than the surrogate says there (docs/studies.md); pinned, not trusted.
-QUOTED_FREE = (1824.1, 1824.1)
+QUOTED_FREE = (1825.1, 1825.1)
 DYNAMIC_PRESSURES = (50e3, 55e3, 60e3, 75e3, 100e3)
 
 
@@ -63,8 +63,11 @@ def test_the_map_is_of_the_current_preset_in_both_modes():
     ds = load_map(MAP)
     assert ds.attrs["vehicle_file_hash"] == ha.Vehicle.from_preset("max1b").file_hash
     assert list(ds["dynamic_pressure"].values) == list(DYNAMIC_PRESSURES)
-    assert ds.sizes["mach"] == 6 and ds.sizes["acceleration"] == 9
-    assert float(ds["acceleration"].max()) == 8.0
+    assert ds.sizes["mach"] == 6 and ds.sizes["acceleration"] == 11
+    assert float(ds["acceleration"].max()) == 10.0
+    # every line's envelope ends below the map's top, so the grid does not bound the optima
+    trimmed = (ds["status"] == "trimmed").sel(acceleration=10.0)
+    assert not bool(trimmed.any())
     modes = set(np.asarray(ds["mode"].values).ravel()) - {""}
     assert modes == {"ram", "scram"}
 
@@ -102,7 +105,7 @@ def test_constant_q_optima_agree_and_a_constant_acceleration_is_best_below_100_k
     assert min(fuel, key=fuel.get) == 100e3
     envelope_fuel = [fuel[q] for q in DYNAMIC_PRESSURES]
     assert envelope_fuel == sorted(envelope_fuel, reverse=True)  # falls at every step up in q
-    assert fuel[75e3] / fuel[100e3] - 1.0 == pytest.approx(0.1031, abs=0.002)
+    assert fuel[75e3] / fuel[100e3] - 1.0 == pytest.approx(0.1022, abs=0.002)
 
 
 def test_free_altitude_on_the_surrogate_with_ends_free_or_fixed(surrogate, direct):
