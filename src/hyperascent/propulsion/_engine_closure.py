@@ -140,7 +140,6 @@ cowl lip (station 1). The duct's cf is the perimeter mean
 
 from __future__ import annotations
 
-import bisect
 import math
 from functools import lru_cache
 
@@ -165,6 +164,7 @@ from hyperascent.propulsion._flamelet_kernel import (
     air_temperature_at,
     flamelet_source,
     manifold_source_along,
+    node_weights_at,
 )
 from hyperascent.propulsion._quasi1d import ManifoldSource
 
@@ -416,7 +416,7 @@ class DuctClosure:
 
     def ignition_rate(self, x: float, p: float, T_a: float) -> float:
         """1/tau_ign [1/s] of the most reactive mixture fraction present at x [m] downstream."""
-        w = self.node_weights(max(x, 0.0))
+        w = self.node_weights(max(x, 0.0))[0]
         lp = np.log(self.table.pressure)
         tp = np.asarray(self.table.air_temperature, dtype=float)
         i = int(np.clip(np.searchsorted(lp, math.log(p)) - 1, 0, lp.size - 2))
@@ -440,27 +440,16 @@ class DuctClosure:
 
     # ------------------------------------------------------------------ helpers
 
-    def node_weights(self, x: float) -> np.ndarray:
-        """w_i at distance x [m] downstream of the injectors (linear in x between nodes)."""
-        xn = self.x_nodes
-        if x >= xn[-1]:
-            return self.weights[-1]
-        j = self._node_interval(x)
-        t = (x - xn[j]) / (xn[j + 1] - xn[j])
-        return (1.0 - t) * self.weights[j] + t * self.weights[j + 1]
+    def node_weights(self, x: float) -> tuple[np.ndarray, np.ndarray]:
+        """(w_i [-], dw_i/dx [1/m]) at distance x [m] downstream of the injectors.
 
-    def node_weight_slope(self, x: float) -> np.ndarray:
-        """dw_i/dx [1/m] at x [m] (piecewise constant; zero beyond the last node)."""
-        xn = self.x_nodes
-        if x >= xn[-1] or xn.size < 2:
-            return np.zeros(self.nodes.size)
-        j = self._node_interval(x)
-        return (self.weights[j + 1] - self.weights[j]) / (xn[j + 1] - xn[j])
-
-    def _node_interval(self, x: float) -> int:
-        """Index j of the node interval [x_j, x_j+1) holding x [m], clamped to the table."""
-        xn = self.x_nodes
-        return min(max(bisect.bisect_right(xn, x) - 1, 0), xn.size - 2)
+        Linear in x between the mixing field's nodes, the last row and zero slope
+        from the last node on (:func:`~._flamelet_kernel.node_weights_at`); the
+        last row and zero slope before :meth:`set_mixing` (one node).
+        """
+        if self.x_nodes.size < 2:
+            return self.weights[-1], np.zeros(self.nodes.size)
+        return node_weights_at(x, self.x_nodes, self.weights)
 
     def mixture_fraction(self, Y: np.ndarray) -> float:
         """Mean mixture fraction: the H element mass fraction, Z = sum_k Y_k n_H,k W_H/W_k [-]."""
@@ -572,7 +561,7 @@ class DuctClosure:
                 self._progress, self._h2o_eq, self._rate, self._slope, self._y_nodes))
         T_a, dT_a_dh = air_temperature_at(h_air, 1.0 - Z, self.h_air, self.T_grid)
         rate, per_p, per_t, _ = flamelet_source(
-            self.node_weights(x), self.node_weight_slope(x), math.log(p), T_a,
+            *self.node_weights(x), math.log(p), T_a,
             float(Y[self.i_h2o]), self.seed, self.u, self._log_p, self._t_air,
             self._progress, self._h2o_eq, self._rate, self._slope, self._y_nodes)
         return ManifoldSource(rate, per_p, per_t * dT_a_dh)
@@ -589,7 +578,7 @@ class DuctClosure:
             return np.asarray(Y, dtype=float)
         T_a = float(np.interp((h - Z * self.h_fuel) / (1.0 - Z), self.h_air, self.T_grid))
         return flamelet_source(
-            self.node_weights(x), self.node_weight_slope(x), math.log(p), T_a,
+            *self.node_weights(x), math.log(p), T_a,
             float(Y[self.i_h2o]), self.seed, 1.0, self._log_p, self._t_air,
             self._progress, self._h2o_eq, self._rate, self._slope, self._y_nodes)[3]
 
@@ -603,7 +592,7 @@ class DuctClosure:
         Z = self.mixture_fraction(Y)
         T_a = self.air_temperature(T, p, Y, Z)
         return flamelet_source(
-            self.node_weights(max(x, 0.0)), self.node_weight_slope(max(x, 0.0)), math.log(p),
+            *self.node_weights(max(x, 0.0)), math.log(p),
             T_a, float(Y[self.i_h2o]), self.seed, 1.0, self._log_p, self._t_air,
             self._progress, self._h2o_eq, self._rate, self._slope, self._y_nodes)[3]
 
@@ -649,17 +638,16 @@ class WallFriction:
         return np.array([body, lip, lip])
 
     def wall_cf(self, x: float, u: float, p: float, T: float, Y: np.ndarray) -> np.ndarray:
-        """Fanning cf of the (body side, cowl, sidewall) walls at body x [m] [-]."""
+        """Fanning cf of the (body side, cowl, sidewall) walls at body x [m] [-].
+
+        The cowl and the sidewalls have the same running length from the lip
+        (:meth:`running_lengths`), so the same cf (:func:`_wall_cfs`).
+        """
         self.gas.TPY = T, p, Y
-        cp, R = self.gas.cp_mass, self.gas.cp_mass - self.gas.cv_mass
-        gamma = cp / (cp - R)
-        rho = p / (R * T)
-        mu = SUTHERLAND_BETA * T**1.5 / (T + SUTHERLAND_S)  # US 1976 Eq. (51)
-        mach = u / math.sqrt(gamma * R * T)
-        # Van Driest II (gas.friction.van_driest_ii_cf, recovery factor 0.89), unchecked kernel
-        return np.array([van_driest_ii_cf_scalar(rho * u * length / mu, mach, T,
-                                                 self._wall_temperature, 0.89, gamma)
-                         for length in self.running_lengths(x)])
+        body, lip = _compiled(_wall_cfs, x, u, p, T, self.gas.cp_mass, self.gas.cv_mass,
+                              self.x_lip, self._wall_temperature, SUTHERLAND_BETA,
+                              SUTHERLAND_S, self._body_x, self._body_arc)
+        return np.array([body, lip, lip])
 
     def mean_cf(self, s: float, u: float, p: float, T: float, Y: np.ndarray) -> float:
         """Perimeter mean (w cf_b + w cf_c + 2 h cf_s)/(2 w + 2 h) at duct position s [m]."""
@@ -688,25 +676,29 @@ class WallFriction:
         float
             Perimeter-mean Fanning cf [-].
         """
-        try:
-            return _mean_cf(self.x0 - s, u, p, T, cp, cv, self.width, self.x_lip,
-                            self._wall_temperature, SUTHERLAND_BETA, SUTHERLAND_S,
-                            self._body_x, self._body_arc, self._cowl_xp, self._cowl_zp,
-                            self._side_xp, self._side_zp)
-        except ZeroDivisionError:  # the message of the float arithmetic it replaces
-            raise ZeroDivisionError("float division by zero") from None
+        return _compiled(_mean_cf, self.x0 - s, u, p, T, cp, cv, self.width, self.x_lip,
+                         self._wall_temperature, SUTHERLAND_BETA, SUTHERLAND_S,
+                         self._body_x, self._body_arc, self._cowl_xp, self._cowl_zp,
+                         self._side_xp, self._side_zp)
+
+
+def _compiled(kernel, *args):
+    """kernel(*args), a division by zero raised with the message of Python's float arithmetic."""
+    try:
+        return kernel(*args)
+    except ZeroDivisionError:  # integrate_duct reports the message as the reason
+        raise ZeroDivisionError("float division by zero") from None
 
 
 @numba.njit(cache=True)
-def _mean_cf(x, u, p, T, cp, cv, width, x_lip, wall_temperature, sutherland_beta, sutherland_s,
-             body_x, body_arc, cowl_xp, cowl_zp, side_xp, side_zp):
-    """Perimeter-mean Van Driest II cf at body x [m] (:meth:`WallFriction.mean_cf_from`) [-].
+def _wall_cfs(x, u, p, T, cp, cv, x_lip, wall_temperature, sutherland_beta, sutherland_s,
+              body_x, body_arc):
+    """Van Driest II Fanning cf of the body side and of the walls from the lip at body x [m] [-].
 
-    The arithmetic of :meth:`WallFriction.wall_cf` and :meth:`WallFriction.mean_cf`
-    in the same order (numba's ``np.interp`` is NumPy's algorithm, ``**`` and
-    ``sqrt`` the C library's, as Python's); the running lengths and the duct
-    height of ``running_lengths`` and ``Flowpath.duct_height`` from the wall
-    polylines (x negated, as those take them).
+    The running lengths of :meth:`WallFriction.running_lengths` (the body-side
+    arc, x negated as it takes it; the distance from the cowl lip, at least
+    1 micrometre), the edge gas from (u [m/s], p [Pa], T [K], cp, cv [J/(kg K)]),
+    Sutherland's viscosity (US 1976 Eq. 51) and recovery factor 0.89.
     """
     R = cp - cv
     gamma = cp / (cp - R)
@@ -714,9 +706,22 @@ def _mean_cf(x, u, p, T, cp, cv, width, x_lip, wall_temperature, sutherland_beta
     mu = sutherland_beta * T**1.5 / (T + sutherland_s)  # US 1976 Eq. (51)
     mach = u / math.sqrt(gamma * R * T)
     body = np.interp(-x, body_x, body_arc)
-    h = np.interp(-x, cowl_xp, cowl_zp) - np.interp(-x, side_xp, side_zp)
     lip = max(x_lip - x, 1e-6)
     # Van Driest II (gas.friction.van_driest_ii_cf, recovery factor 0.89), unchecked kernel
     cf_body = van_driest_ii_cf_scalar(rho * u * body / mu, mach, T, wall_temperature, 0.89, gamma)
     cf_lip = van_driest_ii_cf_scalar(rho * u * lip / mu, mach, T, wall_temperature, 0.89, gamma)
+    return cf_body, cf_lip
+
+
+@numba.njit(cache=True)
+def _mean_cf(x, u, p, T, cp, cv, width, x_lip, wall_temperature, sutherland_beta, sutherland_s,
+             body_x, body_arc, cowl_xp, cowl_zp, side_xp, side_zp):
+    """Perimeter mean (w cf_b + w cf_c + 2 h cf_s)/(2 w + 2 h) at body x [m] [-].
+
+    cf from :func:`_wall_cfs`; the duct height h of ``Flowpath.duct_height`` from
+    the wall polylines (x negated, as it takes them).
+    """
+    cf_body, cf_lip = _wall_cfs(x, u, p, T, cp, cv, x_lip, wall_temperature, sutherland_beta,
+                                sutherland_s, body_x, body_arc)
+    h = np.interp(-x, cowl_xp, cowl_zp) - np.interp(-x, side_xp, side_zp)
     return (width * cf_body + width * cf_lip + 2.0 * h * cf_lip) / (2.0 * width + 2.0 * h)

@@ -176,9 +176,7 @@ def node_weights_at(x, x_nodes, weights):
 
     Linear in x between the rows of ``weights`` (one per entry of the ascending
     ``x_nodes``, at least two), the last row and zero slope from the last node
-    on: :meth:`~._engine_closure.DuctClosure.node_weights` and
-    :meth:`~._engine_closure.DuctClosure.node_weight_slope`, the same
-    arithmetic.
+    on (:meth:`~._engine_closure.DuctClosure.node_weights` calls it).
     """
     n = x_nodes.size
     if x >= x_nodes[n - 1]:
