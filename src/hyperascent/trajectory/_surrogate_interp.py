@@ -8,11 +8,14 @@ fraction, dynamic pressure), each chosen for what it carries:
   as weights on the node values, w_j(x) (the cardinal splines: the
   interpolant of the j-th unit vector). A tensor-product surface is then
   c(M, f, q) = Σ w_i(q) w_j(f) w_k(M) c_ijk, and its partial derivatives use
-  w_j'(x) in place of w_j(x): exact, analytic derivatives. The spline is the
+  w_j'(x) in place of w_j(x): exact, analytic derivatives. Degree 3 is the
   not-a-knot cubic (de Boor, *A Practical Guide to Splines*, ch. IV), C2,
   which reproduces cubics in x exactly; with n < 4 nodes it is the single
   interpolating polynomial of degree n − 1 (smooth everywhere), with one
-  node a constant.
+  node a constant. Degree 1 is the broken line through the nodes (C0, its
+  derivative constant on each interval and the right interval's at a node):
+  it cannot overshoot, and each weight is nonzero on the two intervals
+  touching its node only.
 * :func:`monotone_hermite` — the feasible envelope (largest trimmed
   acceleration). It must not overshoot the data (a limit interpolated above
   every neighbouring trimmed value would promise accelerations nobody
@@ -40,15 +43,20 @@ class CardinalSpline:
     nodes : array_like
         Strictly increasing node coordinates x_1 < ... < x_n (n >= 1), in the
         axis' unit.
+    degree : int
+        3 (default): the not-a-knot cubic; 1: piecewise linear.
     """
 
-    def __init__(self, nodes):
+    def __init__(self, nodes, degree: int = 3):
+        if degree not in (1, 3):
+            raise ValueError(f"degree = {degree!r}: 1 or 3")
         self.nodes = np.asarray(nodes, dtype=float)
+        self.degree = degree
         n = self.nodes.size
         if n > 1:
             # k = n - 1 below four nodes: one interpolating polynomial (not-a-knot cubic
             # needs four); make_interp_spline of the identity gives every cardinal spline.
-            self._spline = make_interp_spline(self.nodes, np.eye(n), k=min(3, n - 1))
+            self._spline = make_interp_spline(self.nodes, np.eye(n), k=min(degree, n - 1))
             self._derivative = self._spline.derivative()
 
     def weights(self, x: np.ndarray) -> np.ndarray:

@@ -36,7 +36,9 @@ from hyperascent.errors import InputError
 __all__ = ["FORMAT", "FORMAT_VERSION", "MODE_CODES", "SurrogateTables", "read", "write"]
 
 FORMAT = "hyperascent-surrogate"
-FORMAT_VERSION = 1
+#: 2: the coefficients are carried linearly across q (version 1 files, cubic across
+#: q, would be read with a different interpolation than they were saved with).
+FORMAT_VERSION = 2
 
 #: point_mode flags: what the map says about each point.
 MODE_CODES = {"not trimmed": 0, "scram": 1, "ram": 2, "no mode": 3, "unstart": 4}
@@ -151,7 +153,9 @@ def read(path) -> SurrogateTables:
         raise InputError("path", path, f"a NetCDF surrogate file ({error})") from None
     version = int(ds.attrs.get("format_version", -1))
     if ds.attrs.get("format") != FORMAT or version != FORMAT_VERSION:
-        raise InputError("path", path, f"a {FORMAT} file of format version {FORMAT_VERSION}")
+        raise InputError("path", path, f"a {FORMAT} file of format version {FORMAT_VERSION}"
+                         + (f" (this one is version {version}: refit it from its map)"
+                            if ds.attrs.get("format") == FORMAT else ""))
     names = str(ds.attrs.get("fitted_variables", ds.attrs.get("variables", ""))).split()
     modes = str(ds.attrs.get("modes", "")).split()
 

@@ -16,8 +16,9 @@ Eq. (19) relies on; least squares because trims carry convergence noise):
 a_c, a_h the centre and half-width of the covered accelerations. Lines with
 too few points borrow coefficients from their neighbours
 (:mod:`~hyperascent.trajectory._surrogate_fit`). The c_k are interpolated over
-(q, f, M) by tensor-product not-a-knot cubic splines: exact at the nodes, C2
-in M, exact for polynomials of degree <= 3. Gradients are the fit's analytic
+(f, M) by tensor-product not-a-knot cubic splines (exact at the nodes, C2 in M,
+exact for polynomials of degree <= 3) and linearly over q (:data:`AXIS_DEGREES`:
+C0 in q, no overshoot between q lines). Gradients are the fit's analytic
 derivatives.
 
 Envelope. :meth:`Surrogate.max_acceleration`: the largest trimmed a of each
@@ -28,7 +29,7 @@ feasible; ``scram_only=True`` makes ram infeasible too.
 
 Fitting error. :meth:`Surrogate.cross_validation`: exact leave-one-out over
 the trimmed points, per variable. Data polynomial in a (of the fitted
-degree) and cubic in M, f, q are fitted to round-off (< 1e-12 relative); with
+degree), cubic in M and f and linear in q are fitted to round-off (< 1e-12 relative); with
 exp and sin terms in M and 13 Mach numbers 0.5 apart the error between nodes
 is below 3e-5 relative (falling as ΔM^4: 3e-4 with 7, 1.5e-6 with 25).
 
@@ -47,7 +48,17 @@ from hyperascent.trajectory._surrogate_io import SurrogateTables, read, write
 from hyperascent.trajectory._surrogate_map import FUEL_CAPACITY_ATTR, tables_from_map
 from hyperascent.trajectory._surrogate_modes import classify, first_true
 
-__all__ = ["FUEL_CAPACITY_ATTR", "FitError", "Surrogate"]
+__all__ = ["AXIS_DEGREES", "FUEL_CAPACITY_ATTR", "FitError", "Surrogate"]
+
+#: Degree of the spline carrying the coefficients along (q, f, M). Linear in q:
+#: maps hold a few dynamic pressures, unevenly spaced, and with the fuel flow of
+#: the lower-q line continued above its envelope the cubic across q overshoots
+#: (predicting MAX-1B's 75 kPa line from 50, 55, 60 and 100 kPa: 17.8 % RMS,
+#: 69 % worst; linear: 3.7 %, 15 %; free-path re-trims between 75 and 100 kPa
+#: 12-19 % below the cubic, within 1.1 % of the linear: docs/models/surrogate.md).
+#: Cubic in f and M, whose nodes are evenly spaced (Mach hold-outs: cubic 1.6-3.8 %
+#: RMS, linear 3.9-6.9 %).
+AXIS_DEGREES = (1, 3, 3)
 
 
 def _check(name: str, value, low: float, high: float, unit: str) -> np.ndarray:
@@ -98,7 +109,8 @@ class Surrogate:
 
     def __init__(self, tables: SurrogateTables):
         self._tables = tables
-        self._splines = tuple(CardinalSpline(axis) for axis in tables.axes)
+        self._splines = tuple(CardinalSpline(axis, degree) for axis, degree
+                              in zip(tables.axes, AXIS_DEGREES, strict=True))
         self._cross_validation: dict | None = None
 
     @classmethod

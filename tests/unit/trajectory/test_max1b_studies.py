@@ -37,9 +37,11 @@ QUOTED_CONSTANT_A = {1.0: {50e3: 4285.7, 55e3: 4233.9, 60e3: 4226.3, 75e3: 4241.
                            100e3: 4400.1},
                      2.0: {50e3: 2914.8, 55e3: 2888.5, 60e3: 2877.8, 75e3: 2817.2,
                            100e3: 2859.1}}
-#: Free altitude is the surrogate's between grid q: a trim on path A at Mach 5.8, 92.4 kPa
-#: burns 14 % more than the surrogate says there (docs/studies.md); pinned, not trusted.
-QUOTED_FREE = (1825.1, 1825.1)
+#: Trims between the 75 and 100 kPa lines (session 13, `hyperascent trim --vehicle max1b`,
+#: ram mode): (M, q [Pa], a [m/s^2], f, fuel flow [kg/s]). The cubic across q put them
+#: 12-19 % low and drew the free-altitude path there (docs/studies.md).
+TRIMS_BETWEEN_Q_LINES = ((5.8, 92.4e3, 6.28, 0.47, 14.50), (6.0, 91.8e3, 6.50, 0.465, 16.75),
+                         (6.2, 91.8e3, 6.53, 0.459, 18.92))
 DYNAMIC_PRESSURES = (50e3, 55e3, 60e3, 75e3, 100e3)
 
 
@@ -108,23 +110,41 @@ def test_constant_q_optima_agree_and_a_constant_acceleration_is_best_below_100_k
     assert fuel[75e3] / fuel[100e3] - 1.0 == pytest.approx(0.1022, abs=0.002)
 
 
-def test_free_altitude_on_the_surrogate_with_ends_free_or_fixed(surrogate, direct):
+def test_between_q_lines_the_surrogate_agrees_with_trims_and_with_a_held_out_line(surrogate):
+    """Linear in q (docs/models/surrogate.md): the trims between 75 and 100 kPa within 1.5 %
+    (0.7, 0.7, 1.1 % measured; the cubic across q was 12-19 % off), and each interior q line
+    predicted from the others (55: 2.0 %, 60: 2.9 %, 75: 3.7 % RMS over its trimmed fuel
+    flows; the cubic gave 17 % for 75 kPa, whose neighbours are then 60 and 100)."""
+    for mach, q, a, f, trimmed in TRIMS_BETWEEN_Q_LINES:
+        assert float(surrogate.fuel_mass_flow(mach, a, f, q)) == pytest.approx(trimmed, rel=0.015)
+    ds = load_map(MAP)
+    for q, rms in ((55e3, 0.025), (60e3, 0.035), (75e3, 0.045)):
+        without = Surrogate.from_map(ds.drop_sel(dynamic_pressure=q), variables=[])
+        line = ds.sel(dynamic_pressure=q)
+        trimmed = line["status"].values == "trimmed"
+        f, mach, a = (g[trimmed] for g in np.meshgrid(
+            line["fuel_fraction"].values, line["mach"].values, line["acceleration"].values,
+            indexing="ij"))
+        error = without.fuel_mass_flow(mach, a, f, q) / line["fuel_mass_flow"].values[trimmed] - 1
+        assert np.sqrt(np.mean(error**2)) < rms
+
+
+def test_free_altitude_rides_the_100_kpa_bound_with_ends_free_or_fixed(surrogate, direct):
     """Trajectories A (ends free) and B (both ends at 100 kPa) of the paper's Fig. 19.
 
-    On the surrogate they burn less than every constant q and hold their constraints;
-    the gain is the spline's between the grid's q lines (QUOTED_FREE), not the vehicle's.
+    With the fuel flow linear in q between the lines, both fly at the upper bound at every
+    node and burn what the 100 kPa optimum burns: on this vehicle the envelope's growth
+    with q outweighs ram mode's advantage at low q (the paper's paths leave 100 kPa).
     """
-    constant = min(path.fuel_used for path in direct.values())
+    best = direct[100e3].fuel_used
     a = run(surrogate, "free", "direct", dynamic_pressure_bounds=(50e3, 100e3))
     b = run(surrogate, "free", "direct", dynamic_pressure_bounds=(50e3, 100e3),
             dynamic_pressure_start=100e3, dynamic_pressure_end=100e3)
-    assert a.fuel_used == pytest.approx(QUOTED_FREE[0], abs=0.5)
-    assert b.fuel_used == pytest.approx(QUOTED_FREE[1], abs=0.5)
-    assert a.fuel_used <= b.fuel_used * (1 + 1e-9)
-    assert a.fuel_used < constant
     for path in (a, b):
+        assert path.fuel_used == pytest.approx(best, rel=1e-6)
+        assert path.fuel_used <= best * (1 + 1e-9)
         q = np.asarray(path.dynamic_pressure)
-        assert np.all((q >= 50e3 - 1e-6) & (q <= 100e3 + 1e-6))
+        assert np.all((q >= 100e3 - 1.0) & (q <= 100e3 + 1e-6))
         assert np.all(np.abs(path.flight_path_angle) <= np.radians(4.0) + 1e-9)
     assert b.dynamic_pressure[0] == pytest.approx(100e3)
     assert b.dynamic_pressure[-1] == pytest.approx(100e3)

@@ -466,6 +466,51 @@ def test_property_every_trimmed_point_is_reproduced(seed, degree):
     assert np.allclose(got, expected, rtol=1e-9, atol=1e-9 * np.abs(expected).max())
 
 
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 2**32 - 1), share=st.floats(0.0, 1.0))
+def test_property_between_two_q_lines_the_surface_is_their_weighted_mean(seed, share):
+    """Linear in q: no overshoot between q lines, whatever the data do across q.
+
+    Data with noise and a strong curvature in q on four unevenly spaced q nodes (the
+    kind that made the cubic across q overshoot): between two nodes the value is
+    (1 - s) y(q_i) + s y(q_i+1) and d/dq their secant, at any (M, a, f).
+    """
+    rng = np.random.default_rng(seed)
+    q = np.array([50e3, 55e3, 75e3, 100e3])
+    noise = rng.normal(0.0, 2.0, (q.size, FUEL.size, MACH.size, 1))
+
+    def flow(M, a, f, qq):
+        return quadratic_flow(M, a, f, qq) * (1.0 + 3.0 * (qq / 1e5 - 0.75) ** 2) + noise
+
+    s = Surrogate.from_map(synthetic_map(flow, q=q), variables=[])
+    M, a, f, _ = random_points(s, 50, seed=seed % 1000)
+    i = rng.integers(0, q.size - 1, M.size)
+    qq = q[i] + share * (q[i + 1] - q[i])
+    low, high = s.fuel_mass_flow(M, a, f, q[i]), s.fuel_mass_flow(M, a, f, q[i + 1])
+    value = s.fuel_mass_flow(M, a, f, qq)
+    scale = np.abs(value).max()
+    assert np.allclose(value, (1.0 - share) * low + share * high, rtol=1e-12, atol=1e-12 * scale)
+    assert np.all(value >= np.minimum(low, high) - 1e-12 * scale)
+    assert np.all(value <= np.maximum(low, high) + 1e-12 * scale)
+    inside = share < 1.0  # at the upper node the derivative is the next interval's
+    d_q = s.fuel_mass_flow_gradient(M, a, f, qq)[3]
+    if inside:
+        assert np.allclose(d_q, (high - low) / (q[i + 1] - q[i]), rtol=1e-9,
+                           atol=1e-12 * scale / 1e3)
+
+
+def test_a_file_of_the_cubic_in_q_format_is_refused_with_the_reason(tmp_path, exact):
+    path = tmp_path / "old.nc"
+    exact.save(path, engine="scipy")
+    with xr.open_dataset(path) as opened:
+        old = opened.load()
+    old.attrs["format_version"] = 1
+    old.to_netcdf(tmp_path / "v1.nc", engine="scipy")
+    with pytest.raises(InputError, match="version 1: refit it from its map") as error:
+        Surrogate.load(tmp_path / "v1.nc")
+    assert error.value.name == "path"
+
+
 def test_scram_only_cuts_the_mach_range_to_where_scram_trims():
     """A ram-scram map (MAX-1B-like): ram only below Mach 9; scram_only covers 9 to 13."""
     ds = synthetic_map(mode=lambda M, a, f, q: np.where((M >= 9.0) & (a <= 2.0), "scram", "ram"))
