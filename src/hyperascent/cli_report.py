@@ -123,7 +123,7 @@ def _command_report(args: argparse.Namespace) -> None:
         surrogate, mach=mach or tuple(surrogate.mach_range), fuel_fraction_start=fuel,
         nodes=args.nodes)
     settings = {"surrogate": f"polynomial of degree {surrogate.degree} in acceleration, "
-                "cardinal splines in Mach number, fuel fraction and q",
+                "cubic splines in Mach number and fuel fraction, linear in q",
                 "scram only": "yes" if surrogate.scram_only else "no",
                 "fuel at the start": f"{fuel:g}",
                 "fuel capacity [kg]": f"{surrogate.fuel_capacity:g}"}

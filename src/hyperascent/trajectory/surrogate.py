@@ -53,7 +53,7 @@ __all__ = ["AXIS_DEGREES", "FUEL_CAPACITY_ATTR", "FitError", "Surrogate"]
 #: Degree of the spline carrying the coefficients along (q, f, M). Linear in q:
 #: maps hold a few dynamic pressures, unevenly spaced, and with the fuel flow of
 #: the lower-q line continued above its envelope the cubic across q overshoots
-#: (predicting MAX-1B's 75 kPa line from 50, 55, 60 and 100 kPa: 17.8 % RMS,
+#: (predicting MAX-1B's 75 kPa line from 50, 55, 60 and 100 kPa: 17.1 % RMS,
 #: 69 % worst; linear: 3.7 %, 15 %; free-path re-trims between 75 and 100 kPa
 #: 12-19 % below the cubic, within 1.1 % of the linear: docs/models/surrogate.md).
 #: Cubic in f and M, whose nodes are evenly spaced (Mach hold-outs: cubic 1.6-3.8 %
