@@ -350,13 +350,18 @@ def run_ascent_study(out_dir, vehicle="max1a", grid: StudyGrid = DEMO_GRID, *,
     _say(progress, f"4/4 report: {out / 'report' / 'index.html'}")
     (out / "vehicle.toml").write_text(_vehicle_text(vehicle), encoding="utf-8")
     fit = surrogate.cross_validation()
+    held = surrogate.hold_out("dynamic_pressure") if "fuel_mass_flow" in fit else {}
     free_a, message_a = free.get("A", (None, ""))
     free_b, message_b = free.get("B", (None, ""))
     page = write_report(
         out / "report", vehicle, ds, runs,
         provenance={"study folder": str(out.resolve()),
                     "surrogate leave-one-out RMS of fuel flow [kg/s]":
-                        f"{fit['fuel_mass_flow'].rms:.4g}" if "fuel_mass_flow" in fit else "-"},
+                        f"{fit['fuel_mass_flow'].rms:.4g}" if "fuel_mass_flow" in fit else "-",
+                    "surrogate error between q lines (each interior q line predicted without "
+                    "it: RMS over the line's RMS fuel flow)":
+                        ", ".join(f"{q / 1e3:g} kPa {100 * e.relative_rms:.1f} %"
+                                  for q, e in held.items()) or "-"},
         settings={"engine mode": "scram only (paper §IV.B)" if scram_only
                   else "scram, else ram or unstart (paper §IV.D)",
                   "surrogate degree in a": surrogate.degree,

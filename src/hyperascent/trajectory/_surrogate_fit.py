@@ -30,7 +30,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["FitError", "fill", "fit_errors", "fit_lines", "leave_one_out", "vandermonde"]
+__all__ = ["FitError", "fill", "fit_error", "fit_errors", "fit_lines", "leave_one_out",
+           "vandermonde"]
 
 
 def vandermonde(t: np.ndarray, terms: int) -> np.ndarray:
@@ -215,12 +216,20 @@ def fit_errors(data: dict, t: np.ndarray, terms: int, axes: tuple) -> dict:
         Errors e = prediction − data over the used points: RMS, max |e|, and
         both divided by the RMS of the data (1 if the data are all zero).
     """
-    result = {}
-    for name, y in data.items():
-        used = np.isfinite(y)
-        error = (leave_one_out(t, y, terms, axes) - y)[used]
-        scale = float(np.sqrt(np.mean(y[used] ** 2)))
-        rms, worst = float(np.sqrt(np.mean(error**2))), float(np.max(np.abs(error)))
-        divide = scale if scale > 0.0 else 1.0
-        result[name] = FitError(int(used.sum()), rms, worst, scale, rms / divide, worst / divide)
-    return result
+    return {name: fit_error(leave_one_out(t, y, terms, axes), y) for name, y in data.items()}
+
+
+def fit_error(prediction: np.ndarray, y: np.ndarray) -> FitError:
+    """:class:`FitError` of ``prediction`` against ``y`` over the finite entries of ``y``.
+
+    Parameters
+    ----------
+    prediction, y : numpy.ndarray
+        Same shape; ``y`` NaN where not used.
+    """
+    used = np.isfinite(y)
+    error = (prediction - y)[used]
+    scale = float(np.sqrt(np.mean(y[used] ** 2)))
+    rms, worst = float(np.sqrt(np.mean(error**2))), float(np.max(np.abs(error)))
+    divide = scale if scale > 0.0 else 1.0
+    return FitError(int(used.sum()), rms, worst, scale, rms / divide, worst / divide)

@@ -43,6 +43,7 @@ import numpy as np
 
 from hyperascent.errors import InputError, require_in_range
 from hyperascent.trajectory._surrogate_fit import FitError, fit_errors, vandermonde
+from hyperascent.trajectory._surrogate_holdout import hold_out_errors
 from hyperascent.trajectory._surrogate_interp import CardinalSpline, envelope_at
 from hyperascent.trajectory._surrogate_io import SurrogateTables, read, write
 from hyperascent.trajectory._surrogate_map import FUEL_CAPACITY_ATTR, tables_from_map
@@ -492,3 +493,34 @@ class Surrogate:
             self._cross_validation = fit_errors(tables.data, self._t(tables.acceleration),
                                                 tables.degree + 1, tables.axes)
         return dict(self._cross_validation)
+
+    def hold_out(self, axis: str = "dynamic_pressure", name: str = "fuel_mass_flow"
+                 ) -> dict[float, FitError]:
+        """Error between the map's lines: each interior line of one axis predicted without it.
+
+        The line (all its fuel fractions and Mach numbers, say, for a dynamic
+        pressure) is removed, the map refitted and the line's trimmed points
+        predicted: the interpolation error at twice the node spacing there,
+        which :meth:`cross_validation` (whose left-out points are predicted by
+        their own line) does not see. Not cached.
+
+        Parameters
+        ----------
+        axis : str
+            ``"dynamic_pressure"``, ``"fuel_fraction"`` or ``"mach"``.
+        name : str
+            One of :attr:`variables`.
+
+        Returns
+        -------
+        dict of float to FitError
+            Node value [Pa or -] -> the error over that line's points; empty if
+            the axis has fewer than three nodes.
+        """
+        order = ("dynamic_pressure", "fuel_fraction", "mach")
+        if axis not in order:
+            raise InputError("axis", axis, f"one of {', '.join(order)}")
+        self._variable(name)  # an unknown name raises InputError
+        tables = self._tables
+        return hold_out_errors(tables.data[name], self._t(tables.acceleration),
+                               tables.degree + 1, tables.axes, AXIS_DEGREES, order.index(axis))

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 
 import pytest
 from map_toy_trim import toy_trim
@@ -73,6 +74,8 @@ def test_the_report_holds_the_dynamic_pressure_and_free_altitude_sections(study)
     page = (out / "report" / "index.html").read_text()
     assert 'id="fuel-against-q"' in page and 'id="dynamic-pressure"' in page
     assert "free altitude B" in page
+    assert "surrogate error between q lines" in page
+    assert re.search(r"80 kPa \d+\.\d %", page)  # its one interior q line, held out
 
 
 def test_a_larger_study_seeded_from_a_smaller_map_trims_only_its_new_points(study, tmp_path):

@@ -499,6 +499,51 @@ def test_property_between_two_q_lines_the_surface_is_their_weighted_mean(seed, s
                            atol=1e-12 * scale / 1e3)
 
 
+def test_held_out_lines_are_exact_on_exact_data_and_equal_refitting_without_them():
+    """hold_out: linear in q and f, cubic in M are reproduced from the other lines; on noisy
+    data with holes each held-out line's prediction is that of a map without the line."""
+    exact = Surrogate.from_map(synthetic_map())
+    for axis, nodes in (("dynamic_pressure", Q), ("fuel_fraction", FUEL), ("mach", MACH)):
+        errors = exact.hold_out(axis)
+        assert sorted(errors) == list(nodes[1:-1])
+        assert all(e.relative_max < 1e-11 for e in errors.values())
+        assert errors[float(nodes[1])].points == ACC.size * Q.size * FUEL.size * MACH.size \
+            // nodes.size
+
+    rng = np.random.default_rng(5)
+    q = np.array([50e3, 60e3, 75e3, 100e3])
+    noise = rng.normal(0.0, 0.5, (q.size, FUEL.size, MACH.size, ACC.size))
+
+    def flow(M, a, f, qq):
+        return quadratic_flow(M, a, f, qq) * (1.0 + 2.0 * (qq / 1e5 - 0.7) ** 2) + noise
+
+    def trims(M, a, f, qq):
+        return a <= 2.0 + (qq > 55e3) + (M > 9.5) * 2.0
+
+    ds = synthetic_map(flow, q=q, trims=trims)
+    s = Surrogate.from_map(ds, variables=[])
+    for axis, index in (("dynamic_pressure", 1), ("dynamic_pressure", 2), ("mach", 3)):
+        node = float(ds[axis].values[index])
+        without = Surrogate.from_map(ds.drop_sel({axis: node}), variables=[])
+        line = ds.sel({axis: node})
+        used = line["status"].values == "trimmed"
+        grids = dict(zip(line["fuel_mass_flow"].dims, np.meshgrid(
+            *(line[d].values for d in line["fuel_mass_flow"].dims), indexing="ij"), strict=True))
+        grids[axis] = np.full(used.shape, node)
+        expected = without.fuel_mass_flow(grids["mach"][used], grids["acceleration"][used],
+                                          grids["fuel_fraction"][used],
+                                          grids["dynamic_pressure"][used])
+        error = expected - line["fuel_mass_flow"].values[used]
+        held = s.hold_out(axis)[node]
+        assert held.points == used.sum()
+        assert held.rms == pytest.approx(np.sqrt(np.mean(error**2)), rel=1e-9)
+        assert held.max == pytest.approx(np.abs(error).max(), rel=1e-9)
+        assert held.relative_rms > 1e-3
+    with pytest.raises(InputError) as error:
+        s.hold_out("altitude")
+    assert error.value.name == "axis"
+
+
 def test_a_file_of_the_cubic_in_q_format_is_refused_with_the_reason(tmp_path, exact):
     path = tmp_path / "old.nc"
     exact.save(path, engine="scipy")
