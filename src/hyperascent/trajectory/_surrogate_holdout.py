@@ -6,9 +6,9 @@ left-out point is predicted by its own line's refit. What it cannot see is the
 error *between* lines, where the splines carry the coefficients. Holding out a
 whole line of one node axis (a dynamic pressure, a fuel fraction or a Mach
 number), refitting the map without it and predicting its trimmed points
-measures that error, at twice the map's node spacing there (so it bounds the
-error at the map's own spacing from above). Only interior nodes are held out:
-the surrogate does not extrapolate.
+measures that error, at twice the map's node spacing there (so it is usually
+larger than the error at the map's own spacing, though not a bound). Only
+interior nodes are held out: the surrogate does not extrapolate.
 """
 
 from __future__ import annotations
