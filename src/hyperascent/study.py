@@ -350,7 +350,7 @@ def run_ascent_study(out_dir, vehicle="max1a", grid: StudyGrid = DEMO_GRID, *,
     _say(progress, f"4/4 report: {out / 'report' / 'index.html'}")
     (out / "vehicle.toml").write_text(_vehicle_text(vehicle), encoding="utf-8")
     fit = surrogate.cross_validation()
-    held = surrogate.hold_out("dynamic_pressure") if "fuel_mass_flow" in fit else {}
+    held = surrogate.hold_out("dynamic_pressure")
     free_a, message_a = free.get("A", (None, ""))
     free_b, message_b = free.get("B", (None, ""))
     page = write_report(

@@ -51,7 +51,6 @@ class CardinalSpline:
         if degree not in (1, 3):
             raise ValueError(f"degree = {degree!r}: 1 or 3")
         self.nodes = np.asarray(nodes, dtype=float)
-        self.degree = degree
         n = self.nodes.size
         if n > 1:
             # k = n - 1 below four nodes: one interpolating polynomial (not-a-knot cubic

@@ -33,7 +33,7 @@ import numpy as np
 
 from hyperascent.errors import InputError
 
-__all__ = ["FORMAT", "FORMAT_VERSION", "MODE_CODES", "SurrogateTables", "read", "write"]
+__all__ = ["AXES", "FORMAT", "FORMAT_VERSION", "MODE_CODES", "SurrogateTables", "read", "write"]
 
 FORMAT = "hyperascent-surrogate"
 #: 2: the coefficients are carried linearly across q (version 1 files, cubic across
@@ -43,7 +43,8 @@ FORMAT_VERSION = 2
 #: point_mode flags: what the map says about each point.
 MODE_CODES = {"not trimmed": 0, "scram": 1, "ram": 2, "no mode": 3, "unstart": 4}
 
-_AXES = ("dynamic_pressure", "fuel_fraction", "mach")
+#: The node axes of the tables, in their order (q, f, M).
+AXES = ("dynamic_pressure", "fuel_fraction", "mach")
 _UNITS = {"dynamic_pressure": "Pa", "fuel_fraction": "1", "mach": "1", "acceleration": "m s-2"}
 
 
@@ -90,8 +91,8 @@ def write(tables: SurrogateTables, path, version: str, engine: str | None = None
     """
     import xarray as xr
 
-    lines = _AXES
-    points = (*_AXES, "acceleration")
+    lines = AXES
+    points = (*AXES, "acceleration")
     data_vars = {}
     for name, c in tables.coefficients.items():
         data_vars[f"coefficient_{name}"] = ((*lines, "power"), c, {

@@ -45,7 +45,7 @@ from hyperascent.errors import InputError, require_in_range
 from hyperascent.trajectory._surrogate_fit import FitError, fit_errors, vandermonde
 from hyperascent.trajectory._surrogate_holdout import hold_out_errors
 from hyperascent.trajectory._surrogate_interp import CardinalSpline, envelope_at
-from hyperascent.trajectory._surrogate_io import SurrogateTables, read, write
+from hyperascent.trajectory._surrogate_io import AXES, SurrogateTables, read, write
 from hyperascent.trajectory._surrogate_map import FUEL_CAPACITY_ATTR, tables_from_map
 from hyperascent.trajectory._surrogate_modes import classify, first_true
 
@@ -517,10 +517,9 @@ class Surrogate:
             Node value [Pa or -] -> the error over that line's points; empty if
             the axis has fewer than three nodes.
         """
-        order = ("dynamic_pressure", "fuel_fraction", "mach")
-        if axis not in order:
-            raise InputError("axis", axis, f"one of {', '.join(order)}")
+        if axis not in AXES:
+            raise InputError("axis", axis, f"one of {', '.join(AXES)}")
         self._variable(name)  # an unknown name raises InputError
         tables = self._tables
         return hold_out_errors(tables.data[name], self._t(tables.acceleration),
-                               tables.degree + 1, tables.axes, AXIS_DEGREES, order.index(axis))
+                               tables.degree + 1, tables.axes, AXIS_DEGREES, AXES.index(axis))
