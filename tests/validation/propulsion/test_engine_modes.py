@@ -271,3 +271,30 @@ def test_the_supersonic_core_window_the_coarse_scan_steps_over_is_found(table):
     prof = result.profiles
     assert np.all(prof.mach[prof.x_b <= flowpath.stations[3]] > 1.0)
     assert result.shock_train_fits
+
+
+@pytest.mark.slow
+def test_mach_7_lines_end_at_the_engine_limit_below_the_trim_bound_on_er(table):
+    """MAX-1B at Mach 7, q = 100 kPa, alpha = 2.466 deg (the map's last trim at half
+    tanks, a = 8 m/s^2, ER 2.71; docs/studies.md): ram mode still burns ER 2.8, and
+    no engine solution exists from ER 2.9 up to past the trim's bound of 3 (measured
+    to 3.5), so the next acceleration, whose trim asked for ER 3.13, is past an engine
+    limit and the bound ER <= 3 does not cut the envelope.
+    """
+    flowpath = ha.Vehicle.from_preset("max1b").flowpath
+    alpha = np.radians(2.466)
+    condition = FlightCondition.from_dynamic_pressure(mach=7.0, dynamic_pressure=100e3,
+                                                      alpha=alpha)
+    settings = ForceSettings()
+    inlet = solve_inlet(flowpath, 7.0, condition.pressure, condition.temperature, alpha,
+                        fan_waves=settings.fan_waves, min_strength=settings.min_strength)
+
+    def at(er):
+        return solve_engine(flowpath, inlet.station_2, inlet.mass_flow, er, table=table,
+                            reference_pressure=condition.pressure)
+
+    ram = at(2.8)
+    assert ram.mode == "ram" and ram.feasible
+    for er in (2.9, 3.1):
+        result = at(er)
+        assert result.mode == "none" and not result.feasible, (er, result.reason)
