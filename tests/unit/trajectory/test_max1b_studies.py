@@ -120,8 +120,8 @@ def test_between_q_lines_the_surrogate_agrees_with_trims_and_with_a_held_out_lin
     and each interior q line predicted from the others (55: 2.0 %, 60: 2.8 %, 70: 2.9 %,
     75: 2.8 %, 80: 2.5 %, 90: 2.3 % RMS over its trimmed fuel flows; the 70, 80 and 90 kPa
     lines were predicted to 2.9, 2.5 and 2.35 % before they were trimmed; the cubic across
-    q gave 5.3 % for
-    90 kPa, and 17 % for 75 kPa on the five-q map, whose neighbours were then 60 and 100)."""
+    q gave 5.3 % for 90 kPa, and 17 % for 75 kPa on the five-q map, whose neighbours were
+    then 60 and 100)."""
     for mach, q, a, f, trimmed in TRIMS_BETWEEN_Q_LINES:
         assert float(surrogate.fuel_mass_flow(mach, a, f, q)) == pytest.approx(trimmed, rel=0.02)
     ds = load_map(MAP)

@@ -63,11 +63,11 @@ def test_choked_scram_and_unstart_at_high_er(flowpath, table):
     assert res.station_5 is None
 
 
-def solve_ram_layout(table, mach, er):
-    """MAX-1B behind its inlet at q = 75 kPa, alpha = 2 deg, ER ``er``."""
+def solve_ram_layout(table, mach, er, dynamic_pressure=75e3, alpha_deg=2.0):
+    """MAX-1B behind its inlet at q (default 75 kPa), alpha (default 2 deg), ER ``er``."""
     flowpath = ha.Vehicle.from_preset("max1b").flowpath
-    alpha = np.radians(2.0)
-    condition = FlightCondition.from_dynamic_pressure(mach=mach, dynamic_pressure=75e3,
+    alpha = np.radians(alpha_deg)
+    condition = FlightCondition.from_dynamic_pressure(mach=mach, dynamic_pressure=dynamic_pressure,
                                                       alpha=alpha)
     settings = ForceSettings()
     inlet = solve_inlet(flowpath, mach, condition.pressure, condition.temperature, alpha,
@@ -281,20 +281,8 @@ def test_mach_7_lines_end_at_the_engine_limit_below_the_trim_bound_on_er(table):
     to 3.5), so the next acceleration, whose trim asked for ER 3.13, is past an engine
     limit and the bound ER <= 3 does not cut the envelope.
     """
-    flowpath = ha.Vehicle.from_preset("max1b").flowpath
-    alpha = np.radians(2.466)
-    condition = FlightCondition.from_dynamic_pressure(mach=7.0, dynamic_pressure=100e3,
-                                                      alpha=alpha)
-    settings = ForceSettings()
-    inlet = solve_inlet(flowpath, 7.0, condition.pressure, condition.temperature, alpha,
-                        fan_waves=settings.fan_waves, min_strength=settings.min_strength)
-
-    def at(er):
-        return solve_engine(flowpath, inlet.station_2, inlet.mass_flow, er, table=table,
-                            reference_pressure=condition.pressure)
-
-    ram = at(2.8)
+    ram = solve_ram_layout(table, 7.0, 2.8, dynamic_pressure=100e3, alpha_deg=2.466)[2]
     assert ram.mode == "ram" and ram.feasible
     for er in (2.9, 3.1):
-        result = at(er)
+        result = solve_ram_layout(table, 7.0, er, dynamic_pressure=100e3, alpha_deg=2.466)[2]
         assert result.mode == "none" and not result.feasible, (er, result.reason)
