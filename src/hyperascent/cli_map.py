@@ -51,6 +51,20 @@ def _seed(path: str, store: Path, vehicle) -> int:
         raise MapCommandError(f"--seed-from {path}: {error}") from None
 
 
+def _check_refinement(args: argparse.Namespace) -> None:
+    """Refuse a bad ``--refine-envelope`` before the vehicle loads, naming the option."""
+    from hyperascent.errors import InputError
+    from hyperascent.maps.grid import refine_axis
+
+    try:
+        refine_axis([0.0, 1.0], args.refine_envelope)
+    except InputError as error:
+        raise MapCommandError(f"--refine-envelope {args.refine_envelope}: {error}") from None
+    if args.refine_envelope and not args.stop_at_limit:
+        raise MapCommandError(f"--refine-envelope {args.refine_envelope} needs --stop-at-limit "
+                              "(it bisects between each line's last trim and its limit)")
+
+
 def _command_map(args: argparse.Namespace) -> None:
     from hyperascent.errors import InputError
     from hyperascent.maps import build_map, parse_axis, save_map, summarize
@@ -67,6 +81,7 @@ def _command_map(args: argparse.Namespace) -> None:
             raise
         option = options[error.name][0]
         raise MapCommandError(f"{option} {getattr(args, _dest(option))}: {error}") from None
+    _check_refinement(args)
     from hyperascent.vehicle import load_vehicle
 
     vehicle = load_vehicle(args.vehicle, field="--vehicle")
@@ -83,6 +98,7 @@ def _command_map(args: argparse.Namespace) -> None:
         ds = build_map(vehicle, **axes, store=store, executor=executor, workers=args.workers,
                        progress=not args.json, line=args.line,
                        warm_start=not args.no_warm_start, stop_at_limit=args.stop_at_limit,
+                       refine_envelope=args.refine_envelope,
                        trim_options={"force_settings": ForceSettings(engine_mode=args.engine_mode)})
     except KeyboardInterrupt:
         raise MapCommandError(f"interrupted: the finished points are in {store}; "
@@ -108,6 +124,7 @@ def _command_map(args: argparse.Namespace) -> None:
             "vehicle": vehicle.name, "vehicle_file_hash": vehicle.file_hash,
             "out": str(out), "store": str(store), "scheduler": scheduler,
             "seed_from": args.seed_from, "seeded": seeded,
+            "refine_envelope": args.refine_envelope,
             "grid": {name: [float(v) for v in axes[name]] for name in DIMS},
             "figures": figures, "summary": summary.as_dict(),
         }
@@ -183,6 +200,12 @@ def add_map_parser(subparsers, parser_class=None) -> argparse.ArgumentParser:
                         help="along each acceleration line, record the accelerations past a "
                              "physical limit (control, ER, thrust, engine) as infeasible "
                              "without trimming them")
+    parser.add_argument("--refine-envelope", type=int, default=0, metavar="LEVELS",
+                        help="with --stop-at-limit: resolve each line's envelope to "
+                             "(acceleration step)/2^LEVELS by bisection between its last "
+                             "trimmed acceleration and its limit, LEVELS trims per line; the "
+                             "points inside the envelope are recorded interior, not trimmed "
+                             "(default 0; at most 4)")
     parser.add_argument("--no-warm-start", action="store_true",
                         help="start every trim from the default guess")
     parser.add_argument("--json", action="store_true", help="print JSON (no progress bar)")

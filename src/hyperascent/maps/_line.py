@@ -17,6 +17,7 @@ records through its future.
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 from dataclasses import dataclass, field
@@ -26,8 +27,8 @@ import numpy as np
 from hyperascent.flight.trim import UNKNOWNS
 from hyperascent.maps.variables import RESIDUALS, empty_record
 
-__all__ = ["LIMIT_REASONS", "LineTask", "beyond_limit_record", "is_limit", "record_from_result",
-           "seed_from_record", "solve_line"]
+__all__ = ["LIMIT_REASONS", "LineTask", "beyond_limit_record", "interior_record", "is_limit",
+           "record_from_result", "seed_from_record", "solve_line"]
 
 #: Starts of the trim reasons that are a physical limit of the vehicle (a control or ER
 #: limit, thrust, the engine's solution), not a solver failure: with the line along
@@ -66,6 +67,12 @@ class LineTask:
         The line runs along increasing acceleration: once a point is infeasible
         for a physical limit (:data:`LIMIT_REASONS`), record the rest of the
         line as beyond it (:func:`beyond_limit_record`) without trimming.
+    refinement : frozenset of int
+        Indices in ``points`` of the accelerations inserted to refine the
+        envelope (:func:`~hyperascent.maps.grid.refine_axis`; needs
+        ``stop_at_limit``): trimmed only by bisection between the line's last
+        trimmed point and the first one above it that did not trim, recorded
+        ``"interior"`` (not trimmed) inside the envelope and beyond it above.
     """
 
     vehicle: object
@@ -79,6 +86,7 @@ class LineTask:
     store_identity: tuple = ()
     run_id: str = ""
     stop_at_limit: bool = False
+    refinement: frozenset = frozenset()
 
 
 def is_limit(record: dict) -> bool:
@@ -107,6 +115,20 @@ def beyond_limit_record(limit_point: tuple, limit_record: dict) -> dict:
         reason = f"not trimmed: beyond the limit of this line at a = {limit_point[3]:g} m/s^2 " \
                  f"({reason})"
     return {**empty_record(), "status": "infeasible", "converged": False, "reason": reason,
+            "evaluations": 0}
+
+
+def interior_record(low: float, high: float) -> dict:
+    """Return the record of a refinement point inside the envelope: ``"interior"``, not trimmed.
+
+    Parameters
+    ----------
+    low, high : float
+        Accelerations [m/s^2] of the trimmed points of the line around it.
+    """
+    reason = (f"not trimmed: inside the envelope, between the trimmed a = {low:g} and "
+              f"{high:g} m/s^2")
+    return {**empty_record(), "status": "interior", "converged": False, "reason": reason,
             "evaluations": 0}
 
 
@@ -247,6 +269,9 @@ def solve_line(task: LineTask, on_point=None) -> list[tuple[tuple, dict]]:
     two trims is kept, with the evaluations of both. Held points still
     stalled at the end of the line are committed as they are.
 
+    The refinement points of the task (``task.refinement``) are left out of
+    that pass and decided after it (:func:`_refine`).
+
     Parameters
     ----------
     task : LineTask
@@ -263,15 +288,30 @@ def solve_line(task: LineTask, on_point=None) -> list[tuple[tuple, dict]]:
     """
     store = _open_store(task)
     out = {}
+    known = {}  # index -> record of every finished point of the line (stored or new)
+    seeds = {}  # index -> warm start from that converged point (TrimResult or unknowns)
     held = []  # (index, point, record) of stalled points waiting for a converged neighbour
     seed, limit = None, None
 
-    def commit(index, point, record):
+    def commit(index, point, record, result=None):
         if store is not None and record["status"] != "failed":
             store.put(point, record, task.run_id)
         out[index] = (point, record)
+        known[index] = record
+        if record["converged"]:
+            seeds[index] = result if result is not None else seed_from_record(record)
         if on_point is not None:
             on_point(point, record)
+
+    def finished(index, point):
+        record = task.done.get(index)
+        if record is None and store is not None:
+            record = store.get(point)  # finished by another run since this one started
+        if record is not None:
+            known[index] = record
+            if record["converged"]:
+                seeds[index] = seed_from_record(record)
+        return record
 
     def retry_held(result):
         start = result
@@ -281,17 +321,17 @@ def solve_line(task: LineTask, on_point=None) -> list[tuple[tuple, dict]]:
                 retried["evaluations"] += record["evaluations"]
                 retried["trim_seconds"] += record["trim_seconds"]
                 record, start = retried, again
-            commit(index, point, record)
+            commit(index, point, record, again if retried["converged"] else None)
         held.clear()
 
     try:
         for index, point in enumerate(task.points):
-            record = task.done.get(index)
-            if record is None and store is not None:
-                record = store.get(point)  # finished by another run since this one started
+            if index in task.refinement:
+                continue
+            record = finished(index, point)
             if record is not None:
                 if record["converged"]:
-                    seed = seed_from_record(record)
+                    seed = seeds[index]
                 elif task.stop_at_limit and limit is None and is_limit(record):
                     limit = (point, record)
                 continue
@@ -303,7 +343,7 @@ def solve_line(task: LineTask, on_point=None) -> list[tuple[tuple, dict]]:
             result, record = _trim(task, point, seed if task.warm_start else None)
             if record["converged"]:
                 seed = result
-                commit(index, point, record)
+                commit(index, point, record, result)
                 if held:
                     retry_held(result)
             elif task.warm_start and _is_stall(record):
@@ -315,7 +355,95 @@ def solve_line(task: LineTask, on_point=None) -> list[tuple[tuple, dict]]:
         for index, point, record in held:  # no converged point after them
             commit(index, point, record)
         held.clear()
+        if task.refinement:
+            _refine(task, known, seeds, finished, commit)
     finally:
         if store is not None:
             store.close()
     return [out[i] for i in sorted(out)]
+
+
+def _unsettled(record: dict) -> dict:
+    """Record of a refinement point next to a point that did not trim for no named limit."""
+    reason = ("not trimmed: between points of the line that did not trim "
+              f"({record['reason']})")
+    return {**empty_record(), "status": "infeasible", "converged": False, "reason": reason,
+            "evaluations": 0, "trim_seconds": 0.0}
+
+
+def _refine(task: LineTask, known: dict, seeds: dict, finished, commit) -> None:
+    """Decide the refinement points of a line whose grid points are finished.
+
+    Between two consecutive grid points of the line (``task.points`` without
+    ``task.refinement``):
+
+    - both trimmed: the points inside are ``"interior"`` (inside the
+      envelope; the fuel flow there is the line's fit), not trimmed;
+    - the lower one trimmed, the upper one infeasible: bisection, each trim
+      warm-started from the highest trimmed acceleration below it. A point
+      that trims moves the lower end up (the points skipped below it are
+      interior), one that does not moves the upper end down (the points
+      above it are beyond the limit); so the envelope is resolved to the
+      refined axis' step with one trim per level;
+    - otherwise (the lower one did not trim, or the upper one failed and will be
+      retried on resume): the points inside are beyond the line's limit, or
+      between points that did not trim, or left undecided after a failure.
+
+    Parameters
+    ----------
+    task : LineTask
+    known : dict
+        Index -> record of the finished points (updated by ``commit``).
+    seeds : dict
+        Index -> warm start of each converged point (updated by ``commit``).
+    finished : callable
+        ``finished(index, point)`` -> the stored record or None.
+    commit : callable
+        ``commit(index, point, record, result=None)``.
+    """
+    grid = [i for i in range(len(task.points)) if i not in task.refinement]
+    accel = [p[3] for p in task.points]
+
+    def settle(indices, record_for):
+        for i in indices:
+            if finished(i, task.points[i]) is None:
+                record = record_for(i)
+                record.setdefault("trim_seconds", 0.0)
+                commit(i, task.points[i], record)
+
+    for low, high in itertools.pairwise(grid):
+        inside = list(range(low + 1, high))
+        lower, upper = known.get(low), known.get(high)
+        if not inside or lower is None or upper is None or upper["status"] == "failed":
+            continue  # a failed grid point is retried on resume; decide its interval then
+        if upper["converged"] and lower["converged"]:
+            settle(inside, lambda i, lo=low, hi=high: interior_record(accel[lo], accel[hi]))
+        elif not lower["converged"]:
+            settle(inside, lambda i, r=lower, p=task.points[low]: (
+                beyond_limit_record(p, r) if is_limit(r) else _unsettled(r)))
+        else:
+            _bisect(task, low, inside, seeds, finished, commit, settle)
+
+
+def _bisect(task, low, inside, seeds, finished, commit, settle) -> None:
+    """Bisect the refinement points ``inside`` above the trimmed ``low`` (see :func:`_refine`)."""
+    accel = [p[3] for p in task.points]
+    candidates = list(inside)
+    while candidates:
+        middle = candidates[len(candidates) // 2]
+        point = task.points[middle]
+        record = finished(middle, point)
+        if record is None:
+            result, record = _trim(task, point, seeds[low] if task.warm_start else None)
+            commit(middle, point, record, result if record["converged"] else None)
+        if record["status"] == "failed":
+            return  # retried on resume, with the points still undecided
+        below = [i for i in candidates if i < middle]
+        above = [i for i in candidates if i > middle]
+        if record["converged"]:
+            settle(below, lambda i, lo=low, hi=middle: interior_record(accel[lo], accel[hi]))
+            low, candidates = middle, above
+        else:
+            settle(above, lambda i, r=record, p=point: (
+                beyond_limit_record(p, r) if is_limit(r) else _unsettled(r)))
+            candidates = below

@@ -20,7 +20,7 @@ import numpy as np
 from hyperascent.atmosphere import altitude_for_dynamic_pressure
 from hyperascent.errors import InputError, require_in_range
 
-__all__ = ["DIMS", "MapGrid", "parse_axis"]
+__all__ = ["DIMS", "MAX_ENVELOPE_LEVELS", "MapGrid", "parse_axis", "refine_axis"]
 
 #: The map's dimensions, in the order of every array (outermost first).
 DIMS = ("dynamic_pressure", "fuel_fraction", "mach", "acceleration")
@@ -44,6 +44,48 @@ def _tidy(values) -> np.ndarray:
     """Round to 12 significant digits and turn -0.0 into 0.0 (exact, reproducible values)."""
     out = np.array([float(f"{float(v):.{_DIGITS}g}") for v in np.ravel(values)], dtype=float)
     return out + 0.0
+
+
+#: Most bisection levels of :func:`refine_axis` (2^4 - 1 = 15 values inside each interval).
+MAX_ENVELOPE_LEVELS = 4
+
+
+def refine_axis(values, levels: int) -> tuple[tuple[float, ...], frozenset[float]]:
+    """Insert 2^levels - 1 evenly spaced values inside each interval of an axis.
+
+    The values a bisection of each interval ``levels`` times deep can reach,
+    for :func:`~hyperascent.maps.build_map`'s ``refine_envelope``: the map's
+    envelope along acceleration resolved to a step of (a_i+1 - a_i) / 2^levels.
+
+    Parameters
+    ----------
+    values : sequence of float
+        The axis, strictly increasing [its unit].
+    levels : int
+        Bisection levels [-], 0 to :data:`MAX_ENVELOPE_LEVELS`; 0 returns the axis.
+
+    Returns
+    -------
+    tuple of float, frozenset of float
+        The refined axis (rounded to 12 significant digits, like
+        :func:`parse_axis`) and the values of it that were inserted.
+
+    Raises
+    ------
+    InputError
+        If ``levels`` is not an integer in 0 to :data:`MAX_ENVELOPE_LEVELS`.
+    """
+    if isinstance(levels, bool) or not isinstance(levels, (int, np.integer)) or not (
+            0 <= levels <= MAX_ENVELOPE_LEVELS):
+        raise InputError("refine_envelope", levels,
+                         f"an integer from 0 to {MAX_ENVELOPE_LEVELS} (bisection levels)")
+    axis = np.asarray(values, dtype=float).ravel()
+    parts = [axis[:1]]
+    for low, high in itertools.pairwise(axis):
+        parts.append(np.linspace(low, high, 2**levels + 1)[1:])
+    refined = _tidy(np.concatenate(parts))
+    inserted = frozenset(float(v) for v in refined) - {float(v) for v in _tidy(axis)}
+    return tuple(float(v) for v in refined), inserted
 
 
 def parse_axis(name: str, text: str, scale: float = 1.0) -> np.ndarray:

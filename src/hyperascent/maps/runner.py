@@ -37,7 +37,7 @@ import numpy as np
 
 from hyperascent.errors import HyperAscentError, InputError
 from hyperascent.maps._line import LineTask, solve_line
-from hyperascent.maps.grid import DIMS, MapGrid
+from hyperascent.maps.grid import DIMS, MapGrid, refine_axis
 from hyperascent.maps.store import Store, package_version
 from hyperascent.maps.summary import format_summary, summarize
 from hyperascent.maps.variables import VARIABLES, empty_record
@@ -190,7 +190,8 @@ class _Progress:
 def build_map(vehicle, *, mach, acceleration, fuel_fraction, dynamic_pressure, store=None,
               executor=None, workers: int | None = None, progress: bool = True,
               trim_function=None, warm_start: bool = True, line: str = "acceleration",
-              trim_options: dict | None = None, stop_at_limit: bool = False) -> xr.Dataset:
+              trim_options: dict | None = None, stop_at_limit: bool = False,
+              refine_envelope: int = 0) -> xr.Dataset:
     """Trim the vehicle over a grid and return the operating map.
 
     Parameters
@@ -239,6 +240,17 @@ def build_map(vehicle, *, mach, acceleration, fuel_fraction, dynamic_pressure, s
         ("not trimmed: beyond the limit ...") without trimming them: each
         needs more thrust than the limit allowed. For maps whose upper
         accelerations are mostly out of reach (the paper's a = 0-6 m/s^2).
+    refine_envelope : int
+        Bisection levels L (0 to :data:`~hyperascent.maps.grid.MAX_ENVELOPE_LEVELS`;
+        needs ``stop_at_limit``): 2^L - 1 accelerations are inserted into each
+        interval of ``acceleration`` (:func:`~hyperascent.maps.grid.refine_axis`),
+        and on each line only those between its last trimmed acceleration and
+        the first one that does not trim are trimmed, by bisection (L trims
+        per line, warm-started from the line's highest trim below): the
+        envelope to a step of Δa / 2^L for L trims, where a grid that fine
+        would trim every point below it. The others are recorded
+        ``"interior"`` (inside the envelope, not trimmed) or beyond the limit.
+        A store of the coarse map (``--seed-from``) keeps its trims.
 
     Returns
     -------
@@ -258,7 +270,14 @@ def build_map(vehicle, *, mach, acceleration, fuel_fraction, dynamic_pressure, s
     DependencyError
         If a Dask scheduler is asked for and ``dask.distributed`` is missing.
     """
-    grid = MapGrid.from_axes(mach=mach, acceleration=acceleration, fuel_fraction=fuel_fraction,
+    coarse = MapGrid.from_axes(mach=mach, acceleration=acceleration,
+                               fuel_fraction=fuel_fraction, dynamic_pressure=dynamic_pressure)
+    refined, inserted = refine_axis(coarse.acceleration, refine_envelope)
+    if refine_envelope and not stop_at_limit:
+        raise InputError("refine_envelope", refine_envelope,
+                         "0 unless stop_at_limit=True (the refinement bisects between a line's "
+                         "last trimmed acceleration and its limit)")
+    grid = MapGrid.from_axes(mach=mach, acceleration=refined, fuel_fraction=fuel_fraction,
                              dynamic_pressure=dynamic_pressure)
     lines = grid.lines(line)
     if stop_at_limit and line != "acceleration":
@@ -284,7 +303,9 @@ def build_map(vehicle, *, mach, acceleration, fuel_fraction, dynamic_pressure, s
                                       trim_options=dict(trim_options or {}),
                                       warm_start=bool(warm_start), reference_area=area,
                                       store_identity=(vehicle.name, vehicle.file_hash, version),
-                                      run_id=run_id, stop_at_limit=bool(stop_at_limit)))
+                                      run_id=run_id, stop_at_limit=bool(stop_at_limit),
+                                      refinement=frozenset(
+                                          i for i, p in enumerate(points) if p[3] in inserted)))
         computed = _run(tasks, grid, opened, executor, workers, progress, len(stored),
                         vehicle.name)
         records = opened.records(grid) if opened else {}
@@ -300,6 +321,7 @@ def build_map(vehicle, *, mach, acceleration, fuel_fraction, dynamic_pressure, s
         "fuel_capacity": float(vehicle.mass_properties(1.0).fuel_mass),
         "hyperascent_version": version, "created": started.isoformat(timespec="seconds"),
         "line": line, "warm_start": "true" if warm_start else "false",
+        "refine_envelope": int(refine_envelope),
         "store": str(store) if store else "", "run_id": run_id,
         "points_computed": len(computed), "points_from_store": len(stored),
         "wall_seconds": (datetime.datetime.now(datetime.UTC) - started).total_seconds(),
@@ -406,7 +428,7 @@ def map_dataset(grid: MapGrid, records: dict, attrs: dict | None = None) -> xr.D
         and ``long_name``; coordinate ``altitude`` [m] over
         (dynamic_pressure, mach) from US 1976; ``attrs`` with the counts
         ``points_total``, ``points_trimmed``, ``points_infeasible``,
-        ``points_failed``.
+        ``points_failed``, ``points_interior``.
     """
     import xarray as xr
 
@@ -437,7 +459,8 @@ def map_dataset(grid: MapGrid, records: dict, attrs: dict | None = None) -> xr.D
     counts = {"points_total": grid.size,
               "points_trimmed": int(np.sum(status == "trimmed")),
               "points_infeasible": int(np.sum(status == "infeasible")),
-              "points_failed": int(np.sum(status == "failed"))}
+              "points_failed": int(np.sum(status == "failed")),
+              "points_interior": int(np.sum(status == "interior"))}
     full_attrs = {"title": "HyperAscent operating map", "Conventions": "CF-1.8",
                   "dimension_order": " ".join(DIMS), **(attrs or {}), **counts}
     return xr.Dataset(data_vars, coords=coords, attrs=full_attrs)

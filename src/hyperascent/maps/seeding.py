@@ -27,7 +27,7 @@ if TYPE_CHECKING:
 __all__ = ["map_records", "seed_store", "seed_store_file"]
 
 #: Statuses copied from a map: failed points are retried, as on resume.
-SEEDED_STATUSES = ("trimmed", "infeasible")
+SEEDED_STATUSES = ("trimmed", "infeasible", "interior")
 
 
 def _value(kind: str, value):
@@ -53,7 +53,7 @@ def map_records(ds: xr.Dataset) -> list[tuple[tuple, dict]]:
     -------
     list of (tuple, dict)
         (q [Pa], fuel fraction [-], M [-], a [m/s^2]) and the point's
-        variables, for every point whose status is trimmed or infeasible.
+        variables, for every point whose status is trimmed, infeasible or interior.
     """
     axes = [np.asarray(ds[name].values, dtype=float) for name in DIMS]
     arrays = {v.name: np.asarray(ds[v.name].transpose(*DIMS).values) for v in VARIABLES}

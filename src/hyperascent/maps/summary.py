@@ -30,6 +30,9 @@ class MapSummary:
         Points read back from the store instead.
     wall_seconds : float
         Wall time of the run [s].
+    interior : int
+        Envelope-refinement points inside the envelope, not trimmed
+        (``build_map(refine_envelope=...)``).
     """
 
     total: int
@@ -39,6 +42,7 @@ class MapSummary:
     computed: int = 0
     from_store: int = 0
     wall_seconds: float = float("nan")
+    interior: int = 0
 
     def as_dict(self) -> dict:
         """Return the summary as plain JSON-ready values."""
@@ -46,7 +50,7 @@ class MapSummary:
                 "infeasible": sum(self.infeasible.values()),
                 "infeasible_by_reason": dict(self.infeasible),
                 "failed": sum(self.failed.values()), "failed_by_reason": dict(self.failed),
-                "computed": self.computed, "from_store": self.from_store,
+                "interior": self.interior, "computed": self.computed, "from_store": self.from_store,
                 "wall_seconds": self.wall_seconds}
 
 
@@ -77,15 +81,17 @@ def summarize(ds) -> MapSummary:
         computed=int(ds.attrs.get("points_computed", 0)),
         from_store=int(ds.attrs.get("points_from_store", 0)),
         wall_seconds=float(ds.attrs.get("wall_seconds", float("nan"))),
+        interior=int(np.sum(status == "interior")),
     )
 
 
 def format_summary(summary: MapSummary) -> str:
     """Format a :class:`MapSummary` for people (a few lines)."""
     infeasible, failed = sum(summary.infeasible.values()), sum(summary.failed.values())
+    interior = f", {summary.interior} interior (not trimmed)" if summary.interior else ""
     lines = [f"{summary.total} points: {summary.trimmed} trimmed, {infeasible} infeasible, "
-             f"{failed} failed ({summary.computed} computed now, {summary.from_store} from the "
-             f"store, {summary.wall_seconds:.1f} s)"]
+             f"{failed} failed{interior} ({summary.computed} computed now, "
+             f"{summary.from_store} from the store, {summary.wall_seconds:.1f} s)"]
     lines += [f"  infeasible {n:>6}  {reason}" for reason, n in summary.infeasible.items()]
     lines += [f"  failed     {n:>6}  {reason}" for reason, n in summary.failed.items()]
     return "\n".join(lines)

@@ -46,11 +46,12 @@ RESIDUALS = (
 )
 
 #: Values of the ``status`` variable.
-STATUSES = ("trimmed", "infeasible", "failed")
+STATUSES = ("trimmed", "infeasible", "failed", "interior")
 
 VARIABLES: tuple[Variable, ...] = (
-    Variable("status", "str", "", "trimmed (converged), infeasible (trim did not converge) "
-             "or failed (the trim raised an error; not stored, retried on resume)"),
+    Variable("status", "str", "", "trimmed (converged), infeasible (trim did not converge), "
+             "failed (the trim raised an error; not stored, retried on resume) or interior "
+             "(an envelope-refinement point inside the envelope, not trimmed)"),
     Variable("converged", "bool", "", "trim converged"),
     Variable("reason", "str", "", "why the trim ended (converged, or why not)"),
     Variable("evaluations", "int", "1", "force evaluations used by the trim"),

@@ -116,6 +116,9 @@ def map_section(ds, dpi: int) -> str:
     rows = [["trimmed", "converged", summary.trimmed]]
     rows += [["infeasible", reason, count] for reason, count in summary.infeasible.items()]
     rows += [["failed", reason, count] for reason, count in summary.failed.items()]
+    if summary.interior:
+        rows.append(["interior", "envelope refinement inside the envelope (not trimmed)",
+                     summary.interior])
     rows.append(["total", "", summary.total])
     parts.append(table(["outcome", "reason", "points"], rows, table_id="map-outcomes",
                        caption="points of the map by outcome and reason"))

@@ -85,6 +85,8 @@ def test_map_human_output_and_default_store(tmp_path, capsys):
         (["--vehicle", "max9"], "max9"),
         (["--scheduler", "tcp://127.0.0.1:1"], "pip install 'hyperascent[cluster]'"),
         (["--workers", "0"], "must be a positive integer"),
+        (["--refine-envelope", "1"], "--refine-envelope 1 needs --stop-at-limit"),
+        (["--refine-envelope", "5", "--stop-at-limit"], "refine_envelope = 5"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, argv, words):
@@ -177,3 +179,19 @@ def test_a_bad_seed_map_is_one_line(tmp_path, capsys, seed):
     err = capsys.readouterr().err
     assert status == 2 and len(err.strip().splitlines()) == 1
     assert ("--seed-from" in err) if seed == "missing.nc" else ("only a map of the same" in err)
+
+
+def test_refine_envelope_bisects_each_line_s_top(tmp_path, capsys):
+    """The toy refuses ER > 1.5: at Mach 7, full tanks, its limit is a = 8.67 m/s^2; on the
+    0:10:6 axis the line's last trim is 8, and two levels resolve it to 8.5."""
+    out = tmp_path / "map.nc"
+    argv = ["--q-kpa", "100", "--mach", "7", "--accel", "0:10:6", "--fuel", "1",
+            "--stop-at-limit", "--refine-envelope", "2", "--out", str(out), "--workers", "1",
+            "--json"]
+    assert run_map(argv) == 0
+    payload = json.loads(capsys.readouterr().out)
+    assert payload["refine_envelope"] == 2 and payload["summary"]["interior"] == 12
+    assert payload["summary"]["computed"] == 6 + 2 + 12 + 1  # grid, bisection, interior, beyond
+    line = load_map(out).squeeze()
+    trimmed = line["acceleration"].values[line["status"].values == "trimmed"]
+    assert trimmed.max() == 8.5 and line.attrs["refine_envelope"] == 2
