@@ -32,6 +32,7 @@ def _study(args):
     """Return the study with the command line's grid changes; errors name the option."""
     from hyperascent.errors import InputError
     from hyperascent.maps import MapGrid, parse_axis
+    from hyperascent.maps.grid import MAX_ENVELOPE_LEVELS
     from hyperascent.studies import PAPER_STUDIES
 
     study = PAPER_STUDIES[args.name]
@@ -58,6 +59,14 @@ def _study(args):
             raise StudyCommandError(f"--tanks {args.tanks:g}: a fuel fraction in (0, 1] "
                                     "(fuel on board at the start)")
         changes["fuel_fraction_start"] = args.tanks
+    if args.refine_envelope is not None:
+        if not 0 <= args.refine_envelope <= MAX_ENVELOPE_LEVELS:
+            raise StudyCommandError(f"--refine-envelope {args.refine_envelope}: 0 to "
+                                    f"{MAX_ENVELOPE_LEVELS} bisection levels")
+        if not study.grid.stop_at_limit:
+            raise StudyCommandError(f"--refine-envelope {args.refine_envelope}: the study "
+                                    f"{args.name} does not stop its lines at a limit")
+        changes["refine_envelope"] = args.refine_envelope
     for option, name, low in (("--nodes", "nodes", 2), ("--simulation-nodes",
                                                         "simulation_nodes", 0)):
         value = getattr(args, name)
@@ -202,6 +211,9 @@ def add_study_parser(subparsers, parser_class=None) -> argparse.ArgumentParser:
     parser.add_argument("--simulation-nodes", type=int,
                         help="nodes of the schedule flown in time, 0: no check (default the "
                         "study's)")
+    parser.add_argument("--refine-envelope", type=int, metavar="LEVELS",
+                        help="resolve each map line's envelope to (acceleration step)/2^LEVELS "
+                        "by bisection, LEVELS trims per line (0-4; default 0)")
     parser.add_argument("--seed-from", metavar="MAP",
                         help="copy the finished points of an earlier map file (same vehicle "
                         "and version) into the study's store first")

@@ -32,6 +32,7 @@ from pathlib import Path
 import numpy as np
 
 from hyperascent.errors import HyperAscentError, InputError, require_in_range
+from hyperascent.maps.grid import MAX_ENVELOPE_LEVELS
 
 __all__ = ["DEMO_GRID", "ENGINE_MODES", "StudyGrid", "run_ascent_study"]
 
@@ -73,6 +74,10 @@ class StudyGrid:
         Along each acceleration line of the map, record the accelerations past
         a physical limit as infeasible without trimming them
         (:func:`hyperascent.build_map`).
+    refine_envelope : int
+        Bisection levels of each line's envelope between the map's
+        accelerations (``build_map(refine_envelope=...)``; needs
+        ``stop_at_limit``), 0 to :data:`~hyperascent.maps.grid.MAX_ENVELOPE_LEVELS`.
     free_altitude_bounds : tuple of float, optional
         (lowest, highest) q [Pa] of the free-altitude paths A (ends free) and
         B (q at the highest at both ends) of the paper's Fig. 19; None: none.
@@ -91,6 +96,7 @@ class StudyGrid:
     constant_accelerations: tuple = field(default=(1.0, 2.0))
     engine_mode: str = "scram"
     stop_at_limit: bool = False
+    refine_envelope: int = 0
     free_altitude_bounds: tuple | None = None
     spacing: str = "speed"
 
@@ -127,6 +133,14 @@ class StudyGrid:
             raise InputError("grid.engine_mode", self.engine_mode, " or ".join(ENGINE_MODES))
         if self.spacing not in ("speed", "mach"):
             raise InputError("grid.spacing", self.spacing, "speed or mach")
+        if isinstance(self.refine_envelope, bool) or not isinstance(
+                self.refine_envelope, int | np.integer) or not (
+                0 <= self.refine_envelope <= MAX_ENVELOPE_LEVELS):
+            raise InputError("grid.refine_envelope", self.refine_envelope,
+                             f"an integer from 0 to {MAX_ENVELOPE_LEVELS} (bisection levels)")
+        if self.refine_envelope and not self.stop_at_limit:
+            raise InputError("grid.refine_envelope", self.refine_envelope,
+                             "0 unless stop_at_limit is True")
         if self.simulation_nodes != 0 and self.simulation_nodes < 2:
             raise InputError("grid.simulation_nodes", self.simulation_nodes,
                              "0 (no time-domain check) or at least 2")
@@ -323,6 +337,7 @@ def run_ascent_study(out_dir, vehicle="max1a", grid: StudyGrid = DEMO_GRID, *,
                    dynamic_pressure=list(grid.dynamic_pressures), store=out / "study.sqlite",
                    executor=executor, workers=workers, progress=progress,
                    trim_function=trim_function, stop_at_limit=grid.stop_at_limit,
+                   refine_envelope=grid.refine_envelope,
                    trim_options={"force_settings": force_settings})
     save_map(ds, out / "map.nc")
     seconds["map"] = time.perf_counter() - start
@@ -385,7 +400,8 @@ def run_ascent_study(out_dir, vehicle="max1a", grid: StudyGrid = DEMO_GRID, *,
         "mach": [grid.mach[0], grid.mach[-1]],
         "fuel_fraction_start": (best.fuel_fraction_start if best is not None
                                 else grid.fuel_fraction_starts[0]),
-        "engine_mode": grid.engine_mode, "trims": counts.total, "trimmed": counts.trimmed,
+        "engine_mode": grid.engine_mode, "refine_envelope": grid.refine_envelope,
+        "trims": counts.total, "trimmed": counts.trimmed,
         "seeded": seeded,
         **_summary(runs, best, simulation, message, seconds),
     }

@@ -160,6 +160,10 @@ def test_bad_grids_are_named():
         StudyGrid(free_altitude_bounds=(50e3, 100e3)).check()
     with pytest.raises(InputError, match=r"grid\.simulation_nodes"):
         StudyGrid(simulation_nodes=1).check()
+    with pytest.raises(InputError, match=r"grid\.refine_envelope.*stop_at_limit"):
+        StudyGrid(refine_envelope=1).check()
+    with pytest.raises(InputError, match=r"grid\.refine_envelope.*0 to 4"):
+        StudyGrid(refine_envelope=5, stop_at_limit=True).check()
     with pytest.raises(InputError, match="study"):
         run_paper_study("table3", "unused")
 
@@ -205,3 +209,26 @@ def test_a_folder_that_cannot_be_written_is_named(tmp_path, capsys):
                  "0"]) == 2
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and f"--out {blocker / 'study'}" in err
+
+
+def test_a_refined_study_maps_the_inserted_accelerations(tmp_path, capsys, monkeypatch):
+    """``refine_envelope`` reaches the study's map: every line of this grid trims to its top
+    (the toy's ER stays below its 1.5 limit), so the inserted accelerations are all interior
+    and the optima are those of the unrefined map."""
+    import dataclasses
+
+    from hyperascent.cli import main
+    from hyperascent.maps import load_map
+
+    grid = dataclasses.replace(GRID, stop_at_limit=True, refine_envelope=1, simulation_nodes=0,
+                               free_altitude_bounds=None)
+    refined = toy(tmp_path / "refined", grid)
+    plain = toy(tmp_path / "plain", dataclasses.replace(grid, refine_envelope=0))
+    ds = load_map(refined["map"])
+    assert ds.sizes["acceleration"] == 7 and refined["refine_envelope"] == 1
+    assert int((ds["status"] == "interior").sum()) == 3 * 27 and refined["trimmed"] == 108
+    assert refined["best"]["fuel_used_kg"] == pytest.approx(plain["best"]["fuel_used_kg"],
+                                                            rel=1e-9)
+    monkeypatch.setattr(runner_module, "_default_trim_function", lambda: toy_trim)
+    assert main(["study", "demo", "--out", str(tmp_path / "s"), "--refine-envelope", "1"]) == 2
+    assert "does not stop its lines at a limit" in capsys.readouterr().err
