@@ -124,10 +124,11 @@ def interior_record(low: float, high: float) -> dict:
     Parameters
     ----------
     low, high : float
-        Accelerations [m/s^2] of the trimmed points of the line around it.
+        Accelerations [m/s^2] of the line's points around it; the one at
+        ``high`` trimmed.
     """
-    reason = (f"not trimmed: inside the envelope, between the trimmed a = {low:g} and "
-              f"{high:g} m/s^2")
+    reason = (f"not trimmed: inside the envelope, between a = {low:g} and the trimmed "
+              f"a = {high:g} m/s^2")
     return {**empty_record(), "status": "interior", "converged": False, "reason": reason,
             "evaluations": 0}
 
@@ -377,17 +378,18 @@ def _refine(task: LineTask, known: dict, seeds: dict, finished, commit) -> None:
     Between two consecutive grid points of the line (``task.points`` without
     ``task.refinement``):
 
-    - both trimmed: the points inside are ``"interior"`` (inside the
+    - the upper one trimmed: the points inside are ``"interior"`` (inside the
       envelope; the fuel flow there is the line's fit), not trimmed;
-    - the lower one trimmed, the upper one infeasible: bisection, each trim
+    - the lower one trimmed, the upper one infeasible (the line's limit, or a
+      stalled trim inside the envelope, a hole of the map): bisection, each trim
       warm-started from the highest trimmed acceleration below it. A point
       that trims moves the lower end up (the points skipped below it are
       interior), one that does not moves the upper end down (the points
       above it are beyond the limit); so the envelope is resolved to the
       refined axis' step with one trim per level;
-    - otherwise (the lower one did not trim, or the upper one failed and will be
-      retried on resume): the points inside are beyond the line's limit, or
-      between points that did not trim, or left undecided after a failure.
+    - otherwise (neither trimmed, or the upper one failed and will be retried
+      on resume): the points inside are beyond the line's limit, or between
+      points that did not trim, or left undecided after a failure.
 
     Parameters
     ----------
@@ -416,7 +418,7 @@ def _refine(task: LineTask, known: dict, seeds: dict, finished, commit) -> None:
         lower, upper = known.get(low), known.get(high)
         if not inside or lower is None or upper is None or upper["status"] == "failed":
             continue  # a failed grid point is retried on resume; decide its interval then
-        if upper["converged"] and lower["converged"]:
+        if upper["converged"]:
             settle(inside, lambda i, lo=low, hi=high: interior_record(accel[lo], accel[hi]))
         elif not lower["converged"]:
             settle(inside, lambda i, r=lower, p=task.points[low]: (

@@ -168,3 +168,27 @@ def test_the_surrogate_takes_the_refined_envelope_and_fits_the_bisection_trims(v
     np.testing.assert_allclose(surrogate.fuel_mass_flow(8.0, a, 0.5, 100e3),
                                line["fuel_mass_flow"].values[trimmed], rtol=1e-9)
     assert a.max() not in COARSE["acceleration"]  # the top is a bisection trim
+
+
+def stalling_trim(vehicle, mach, dynamic_pressure, acceleration=0.0, fuel_fraction=1.0, **kw):
+    """The toy, but its trim stalls at Mach 7, a = 4 m/s^2 from any start (a hole of the map)."""
+    result = toy_trim(vehicle, mach, dynamic_pressure, acceleration, fuel_fraction, **kw)
+    if mach == 7.0 and acceleration == 4.0:
+        from dataclasses import replace
+
+        return replace(result, converged=False, reason="stalled: no step reduces the residual")
+    return result
+
+
+def test_a_stalled_grid_point_inside_the_envelope_is_bisected_from_below(vehicle, calls):
+    refined = build(vehicle, trim_function=stalling_trim, refine_envelope=1,
+                    mach=[7.0]).squeeze()
+    line = refined.sel(fuel_fraction=1.0)
+    status = dict(zip(line["acceleration"].values.tolist(), line["status"].values.tolist(),
+                      strict=True))
+    assert status[4.0] == "infeasible"  # the hole, after its retry from a = 6
+    assert status[3.0] == "trimmed"  # bisected from the trim at a = 2
+    assert status[5.0] == "interior"  # below the trim at a = 6
+    assert status[8.0] == "trimmed" and status[9.0] == "infeasible"  # bisected: the limit
+    assert "the trimmed a = 6" in str(line["reason"].sel(acceleration=5.0).values)
+    assert calls()
