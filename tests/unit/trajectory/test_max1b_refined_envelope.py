@@ -1,0 +1,105 @@
+"""MAX-1B's envelope between the map's accelerations, resolved by bisection (session 16).
+
+`examples/data/max1b_refined_q90-100_mach4.5-7.nc` is the shipped map's 90 and
+100 kPa lines (a 0:10:11) with one level of envelope refinement
+(`hyperascent map --refine-envelope 1`, seeded from the shipped map's store): on
+each line one more trim half a step above its top, warm-started from it, and
+the inserted accelerations below the top recorded interior (docs/maps.md,
+docs/studies.md). It checks what the refinement changes: the envelope, the fit
+near it, against trims nobody fitted to (session 14's re-trims of the 100 kPa
+optimum), and the optima.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hyperascent.maps import load_map
+from hyperascent.trajectory.optimize import optimize_ascent
+from hyperascent.trajectory.surrogate import Surrogate
+
+DATA = Path(__file__).resolve().parents[3] / "examples" / "data"
+REFINED = DATA / "max1b_refined_q90-100_mach4.5-7.nc"
+COARSE = DATA / "max1b_q50-100_mach4.5-7.nc"
+DYNAMIC_PRESSURES = (90e3, 100e3)
+#: Direct optima [kg], 26 nodes in Mach number, half tanks (docs/studies.md): refined, coarse.
+QUOTED = {90e3: (1948.2, 1966.3), 100e3: (1892.6, 1883.5)}
+#: `hyperascent trim --vehicle max1b --q-kpa 100` at nodes of the coarse map's 100 kPa
+#: optimum (session 14, docs/studies.md): (M, a [m/s^2], fuel flow [kg/s]), all ram mode.
+RETRIMS = ((4.8, 4.29, 7.186), (5.3, 5.69, 10.497), (5.8, 6.86, 15.555), (6.3, 7.37, 22.219),
+           (6.8, 8.06, 31.482))
+
+
+@pytest.fixture(scope="module")
+def maps():
+    refined = load_map(REFINED)
+    coarse = load_map(COARSE).sel(dynamic_pressure=list(DYNAMIC_PRESSURES))
+    return refined, coarse
+
+
+def tops(ds):
+    trimmed = ds["status"] == "trimmed"
+    return ds["acceleration"].where(trimmed).max("acceleration")
+
+
+def optimum(surrogate, q, **options):
+    return optimize_ascent(surrogate, 4.5, 7.0, q, 0.5, "direct", nodes=26, spacing="mach",
+                           **options)
+
+
+def test_the_grid_points_are_the_shipped_map_s_and_the_top_moves_by_at_most_a_half_step(maps):
+    refined, coarse = maps
+    assert refined.attrs["refine_envelope"] == 1 and refined.sizes["acceleration"] == 21
+    on_grid = refined.sel(acceleration=coarse["acceleration"].values)
+    for name in ("status", "reason", "fuel_mass_flow", "alpha", "equivalence_ratio"):
+        np.testing.assert_array_equal(on_grid[name].values, coarse[name].values)
+    rise = (tops(refined) - tops(coarse)).values
+    assert set(np.unique(rise)) == {0.0, 0.5}
+    assert int((rise == 0.5).sum()) == 14  # of 24 lines; on 10 the half step hit the limit
+    # each inserted trim is the bisection at a line's top or in a hole (a stalled grid point)
+    inserted = refined.drop_sel(acceleration=coarse["acceleration"].values)
+    status = inserted["status"].values
+    evaluations = inserted["evaluations"].values
+    assert np.all(evaluations[status == "interior"] == 0)
+    assert np.all(evaluations[status == "trimmed"] > 0)
+    a = np.broadcast_to(inserted["acceleration"].values, status.shape)
+    top = tops(refined).values[..., None]
+    assert np.all((a < top)[status == "interior"])
+
+
+def test_the_refined_fit_agrees_better_with_trims_at_the_coarse_optimum(maps):
+    """Near the envelope the fuel flow rises faster than the coarse line's quadratic: the
+    half-step trims sit 0.2-4.4 % above its continuation, and the refined fit meets the
+    re-trims at the optimum's nodes to 0.7 % (the coarse one to 2.0 %)."""
+    refined, coarse = maps
+    by_map = {}
+    for name, ds in (("refined", refined), ("coarse", coarse)):
+        surrogate = Surrogate.from_map(ds)
+        path = optimum(Surrogate.from_map(coarse), 100e3)
+        f = np.interp([m for m, _, _ in RETRIMS], path.mach, path.fuel_fraction)
+        predicted = [float(surrogate.fuel_mass_flow(m, a, fi, 100e3))
+                     for (m, a, _), fi in zip(RETRIMS, f, strict=True)]
+        by_map[name] = np.array(predicted) / [t for _, _, t in RETRIMS] - 1.0
+    assert np.max(np.abs(by_map["refined"])) < 0.007
+    assert np.max(np.abs(by_map["coarse"])) == pytest.approx(0.020, abs=0.001)
+    assert np.sqrt(np.mean(by_map["refined"] ** 2)) < 0.5 * np.sqrt(np.mean(by_map["coarse"] ** 2))
+
+
+def test_the_optima_move_by_about_one_percent_and_100_kpa_stays_best(maps):
+    """The grid envelope's bias on the optimum: -0.9 % at 90 kPa (its Mach 4.5 and 5 lines
+    trim half a step higher with half tanks, where the ascent is slowest), +0.5 % at 100 kPa
+    (its Mach 4.5 and 5 half-tank lines do not; the refit raises the fuel flow near the
+    top). 100 kPa stays the better q, by 2.9 % instead of 4.2 %."""
+    refined, coarse = maps
+    fuel = {}
+    for name, ds in (("refined", refined), ("coarse", coarse)):
+        surrogate = Surrogate.from_map(ds)
+        fuel[name] = {q: optimum(surrogate, q).fuel_used for q in DYNAMIC_PRESSURES}
+    for q, (quoted_refined, quoted_coarse) in QUOTED.items():
+        assert fuel["refined"][q] == pytest.approx(quoted_refined, abs=0.5)
+        assert fuel["coarse"][q] == pytest.approx(quoted_coarse, abs=0.5)
+        assert abs(fuel["refined"][q] / fuel["coarse"][q] - 1.0) < 0.01
+    assert fuel["refined"][100e3] < fuel["refined"][90e3]
