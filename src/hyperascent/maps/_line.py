@@ -364,6 +364,14 @@ def solve_line(task: LineTask, on_point=None) -> list[tuple[tuple, dict]]:
     return [out[i] for i in sorted(out)]
 
 
+def _past(point: tuple, record: dict) -> dict:
+    """Record of a refinement point above ``point``, a point of the line that did not trim.
+
+    Beyond the line's limit, or between points that did not trim when it stalled.
+    """
+    return beyond_limit_record(point, record) if is_limit(record) else _unsettled(record)
+
+
 def _unsettled(record: dict) -> dict:
     """Record of a refinement point next to a point that did not trim for no named limit."""
     reason = ("not trimmed: between points of the line that did not trim "
@@ -421,15 +429,13 @@ def _refine(task: LineTask, known: dict, seeds: dict, finished, commit) -> None:
         if upper["converged"]:
             settle(inside, lambda i, lo=low, hi=high: interior_record(accel[lo], accel[hi]))
         elif not lower["converged"]:
-            settle(inside, lambda i, r=lower, p=task.points[low]: (
-                beyond_limit_record(p, r) if is_limit(r) else _unsettled(r)))
+            settle(inside, lambda i, r=lower, p=task.points[low]: _past(p, r))
         else:
-            _bisect(task, low, inside, seeds, finished, commit, settle)
+            _bisect(task, low, inside, seeds, finished, commit, settle, accel)
 
 
-def _bisect(task, low, inside, seeds, finished, commit, settle) -> None:
+def _bisect(task, low, inside, seeds, finished, commit, settle, accel) -> None:
     """Bisect the refinement points ``inside`` above the trimmed ``low`` (see :func:`_refine`)."""
-    accel = [p[3] for p in task.points]
     candidates = list(inside)
     while candidates:
         middle = candidates[len(candidates) // 2]
@@ -446,6 +452,5 @@ def _bisect(task, low, inside, seeds, finished, commit, settle) -> None:
             settle(below, lambda i, lo=low, hi=middle: interior_record(accel[lo], accel[hi]))
             low, candidates = middle, above
         else:
-            settle(above, lambda i, r=record, p=point: (
-                beyond_limit_record(p, r) if is_limit(r) else _unsettled(r)))
+            settle(above, lambda i, r=record, p=point: _past(p, r))
             candidates = below
