@@ -103,3 +103,27 @@ def test_the_optima_move_by_about_one_percent_and_100_kpa_stays_best(maps):
         assert fuel["coarse"][q] == pytest.approx(quoted_coarse, abs=0.5)
         assert abs(fuel["refined"][q] / fuel["coarse"][q] - 1.0) < 0.01
     assert fuel["refined"][100e3] < fuel["refined"][90e3]
+
+
+def test_a_cubic_in_a_is_no_substitute_for_the_refined_trims(maps):
+    """docs/models/surrogate.md, Limits: on the refined lines a cubic follows the trims'
+    scatter and meets the re-trims worse than the default quadratic (0.90 % against 0.33 %
+    RMS); on the coarse lines it overshoots at the Mach 6.8 node (+2.05 %)."""
+    refined, coarse = maps
+    path = optimum(Surrogate.from_map(coarse), 100e3)
+    f = np.interp([m for m, _, _ in RETRIMS], path.mach, path.fuel_fraction)
+
+    def errors(ds, degree):
+        surrogate = Surrogate.from_map(ds, degree=degree)
+        predicted = [float(surrogate.fuel_mass_flow(m, a, fi, 100e3))
+                     for (m, a, _), fi in zip(RETRIMS, f, strict=True)]
+        return np.array(predicted) / [t for _, _, t in RETRIMS] - 1.0
+
+    def rms(e):
+        return float(np.sqrt(np.mean(e ** 2)))
+
+    quadratic, cubic = errors(refined, 2), errors(refined, 3)
+    assert rms(cubic) == pytest.approx(0.0090, abs=0.0005)
+    assert rms(quadratic) < 0.5 * rms(cubic)
+    assert np.sum(np.abs(cubic) < np.abs(quadratic)) == 1
+    assert errors(coarse, 3)[-1] == pytest.approx(0.0205, abs=0.001)
