@@ -1,7 +1,7 @@
 """MAX-1B's envelope between the map's accelerations, resolved by bisection (session 16).
 
-`examples/data/max1b_refined_q90-100_mach4.5-7.nc` is the shipped map's 90 and
-100 kPa lines (a 0:10:11) with one level of envelope refinement
+`examples/data/max1b_refined_q80-100_mach4.5-7.nc` is the shipped map's 80, 85, 90
+and 100 kPa lines (a 0:10:11) with one level of envelope refinement
 (`hyperascent map --refine-envelope 1`, seeded from the shipped map's store): on
 each line one more trim half a step above its top, warm-started from it, and
 the inserted accelerations below the top recorded interior (docs/maps.md,
@@ -22,11 +22,12 @@ from hyperascent.trajectory.optimize import optimize_ascent
 from hyperascent.trajectory.surrogate import Surrogate
 
 DATA = Path(__file__).resolve().parents[3] / "examples" / "data"
-REFINED = DATA / "max1b_refined_q90-100_mach4.5-7.nc"
+REFINED = DATA / "max1b_refined_q80-100_mach4.5-7.nc"
 COARSE = DATA / "max1b_q50-100_mach4.5-7.nc"
-DYNAMIC_PRESSURES = (90e3, 100e3)
+DYNAMIC_PRESSURES = (80e3, 85e3, 90e3, 100e3)
 #: Direct optima [kg], 26 nodes in Mach number, half tanks (docs/studies.md): refined, coarse.
-QUOTED = {90e3: (1948.2, 1966.3), 100e3: (1892.6, 1883.5)}
+QUOTED = {80e3: (2012.6, 2041.8), 85e3: (1982.8, 1987.6), 90e3: (1948.2, 1966.3),
+          100e3: (1892.6, 1883.5)}
 #: `hyperascent trim --vehicle max1b --q-kpa 100` at nodes of the coarse map's 100 kPa
 #: optimum (session 14, docs/studies.md): (M, a [m/s^2], fuel flow [kg/s]), all ram mode.
 RETRIMS = ((4.8, 4.29, 7.186), (5.3, 5.69, 10.497), (5.8, 6.86, 15.555), (6.3, 7.37, 22.219),
@@ -58,7 +59,8 @@ def test_the_grid_points_are_the_shipped_map_s_and_the_top_moves_by_at_most_a_ha
         np.testing.assert_array_equal(on_grid[name].values, coarse[name].values)
     rise = (tops(refined) - tops(coarse)).values
     assert set(np.unique(rise)) == {0.0, 0.5}
-    assert int((rise == 0.5).sum()) == 14  # of 24 lines; on 10 the half step hit the limit
+    # of 12 lines at each q; on the others the half step is past the engine limit
+    assert [int(n) for n in (rise == 0.5).sum(axis=(1, 2))] == [6, 5, 6, 8]
     # each inserted trim is the bisection at a line's top or in a hole (a stalled grid point)
     inserted = refined.drop_sel(acceleration=coarse["acceleration"].values)
     status = inserted["status"].values
@@ -88,11 +90,12 @@ def test_the_refined_fit_agrees_better_with_trims_at_the_coarse_optimum(maps):
     assert np.sqrt(np.mean(by_map["refined"] ** 2)) < 0.5 * np.sqrt(np.mean(by_map["coarse"] ** 2))
 
 
-def test_the_optima_move_by_about_one_percent_and_100_kpa_stays_best(maps):
-    """The grid envelope's bias on the optimum: -0.9 % at 90 kPa (its Mach 4.5 and 5 lines
-    trim half a step higher with half tanks, where the ascent is slowest), +0.5 % at 100 kPa
-    (its Mach 4.5 and 5 half-tank lines do not; the refit raises the fuel flow near the
-    top). 100 kPa stays the better q, by 2.9 % instead of 4.2 %."""
+def test_the_optima_move_by_at_most_one_and_a_half_percent_and_fuel_still_falls_with_q(maps):
+    """The grid envelope's bias on the optimum: -1.43 % at 80 kPa and -0.92 % at 90 kPa (their
+    Mach 4.5 and 5 lines trim half a step higher with half tanks, where the ascent is
+    slowest), -0.24 % at 85 kPa (only Mach 4.5 does), +0.48 % at 100 kPa (neither does; the
+    refit raises the fuel flow near the top). The fuel still falls at every step up in q,
+    and 100 kPa stays the best, by 2.9 % over 90 kPa instead of 4.2 %."""
     refined, coarse = maps
     fuel = {}
     for name, ds in (("refined", refined), ("coarse", coarse)):
@@ -101,8 +104,9 @@ def test_the_optima_move_by_about_one_percent_and_100_kpa_stays_best(maps):
     for q, (quoted_refined, quoted_coarse) in QUOTED.items():
         assert fuel["refined"][q] == pytest.approx(quoted_refined, abs=0.5)
         assert fuel["coarse"][q] == pytest.approx(quoted_coarse, abs=0.5)
-        assert abs(fuel["refined"][q] / fuel["coarse"][q] - 1.0) < 0.01
-    assert fuel["refined"][100e3] < fuel["refined"][90e3]
+        assert abs(fuel["refined"][q] / fuel["coarse"][q] - 1.0) < 0.015
+    by_q = [fuel["refined"][q] for q in DYNAMIC_PRESSURES]
+    assert by_q == sorted(by_q, reverse=True)
 
 
 def test_a_cubic_in_a_is_no_substitute_for_the_refined_trims(maps):
