@@ -107,7 +107,7 @@ def _format(result: dict) -> str:
         lines.append(f"{'free':>8s} {'':6s}  {'free altitude ' + path:30s} {shown}")
     best = result["best"]
     if best:
-        lines.append(f"least fuel: {best['fuel_used_kg']:.1f} kg at q = "
+        lines.append(f"least fuel at a constant q: {best['fuel_used_kg']:.1f} kg at q = "
                      f"{best['dynamic_pressure_Pa'] / 1e3:g} kPa ({best['label']})")
     check = result["simulation"]
     if check:

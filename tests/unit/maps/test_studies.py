@@ -183,7 +183,7 @@ def test_study_json_from_the_command_line(tmp_path, capsys, monkeypatch):
     assert all(m["fuel_fraction_start"] == 1.0 for m in payload["methods"])
     assert main(argv) == 0  # again, human output, from the store
     out = capsys.readouterr().out
-    assert "least fuel:" in out and "map: 54 of 54 points trimmed" in out
+    assert "least fuel at a constant q:" in out and "map: 54 of 54 points trimmed" in out
     assert "ascent: Mach 8 -> 10 at q = 80, 100 kPa" in out
     assert math.isfinite(payload["best"]["fuel_used_kg"])
 
