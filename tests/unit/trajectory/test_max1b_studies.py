@@ -81,6 +81,21 @@ def test_the_map_is_of_the_current_preset_in_both_modes():
     assert modes == {"ram", "scram"}
 
 
+def test_the_envelope_grows_with_q_and_with_less_fuel_on_board():
+    """The highest trimmed acceleration of every (fuel, Mach) line does not fall with q
+    (thrust minus drag scales with the air the vehicle meets, about q, at a fixed mass), and
+    the lighter vehicle (30 % tanks) reaches at least the heavier one's (50 %) at every
+    (q, Mach): a = (T - D) / m. On the 11-q grid both hold at all 120 and 66 pairs."""
+    ds = load_map(MAP)
+    top = (ds["acceleration"].where(ds["status"] == "trimmed").max("acceleration")
+           .transpose("dynamic_pressure", "fuel_fraction", "mach").values)
+    assert np.all(np.isfinite(top))
+    assert np.all(np.diff(top, axis=0) >= 0.0)
+    light, heavy = (list(ds["fuel_fraction"].values).index(f) for f in (0.3, 0.5))
+    assert np.all(top[:, light, :] >= top[:, heavy, :])
+    assert np.all(top[-1] > top[0])  # 100 kPa reaches more than 50 kPa on every line
+
+
 def test_a_lower_dynamic_pressure_keeps_ram_mode_to_a_higher_mach_number():
     """At a = 1 m/s^2, half tanks: ram at every Mach number at 50, 55, 60 kPa; scram from Mach
     6.5 on at 65 kPa, from 6.0 on at 70 kPa, from 5.5 on at 75, 80, 85, 90 and 95 kPa (the paper's
