@@ -1,6 +1,6 @@
 """MAX-1B's envelope between the map's accelerations, resolved by bisection (session 16).
 
-`examples/data/max1b_refined_q80-100_mach4.5-7.nc` is the shipped map's 80, 85, 90
+`examples/data/max1b_refined_q80-100_mach4.5-7.nc` is the shipped map's 80, 85, 90, 95
 and 100 kPa lines (a 0:10:11) with one level of envelope refinement
 (`hyperascent map --refine-envelope 1`, seeded from the shipped map's store): on
 each line one more trim half a step above its top, warm-started from it, and
@@ -24,10 +24,10 @@ from hyperascent.trajectory.surrogate import Surrogate
 DATA = Path(__file__).resolve().parents[3] / "examples" / "data"
 REFINED = DATA / "max1b_refined_q80-100_mach4.5-7.nc"
 COARSE = DATA / "max1b_q50-100_mach4.5-7.nc"
-DYNAMIC_PRESSURES = (80e3, 85e3, 90e3, 100e3)
+DYNAMIC_PRESSURES = (80e3, 85e3, 90e3, 95e3, 100e3)
 #: Direct optima [kg], 26 nodes in Mach number, half tanks (docs/studies.md): refined, coarse.
 QUOTED = {80e3: (2012.6, 2041.8), 85e3: (1982.8, 1987.6), 90e3: (1948.2, 1966.3),
-          100e3: (1892.6, 1883.5)}
+          95e3: (1924.2, 1924.0), 100e3: (1892.6, 1883.5)}
 #: `hyperascent trim --vehicle max1b --q-kpa 100` at nodes of the coarse map's 100 kPa
 #: optimum (session 14, docs/studies.md): (M, a [m/s^2], fuel flow [kg/s]), all ram mode.
 RETRIMS = ((4.8, 4.29, 7.186), (5.3, 5.69, 10.497), (5.8, 6.86, 15.555), (6.3, 7.37, 22.219),
@@ -60,7 +60,7 @@ def test_the_grid_points_are_the_shipped_map_s_and_the_top_moves_by_at_most_a_ha
     rise = (tops(refined) - tops(coarse)).values
     assert set(np.unique(rise)) == {0.0, 0.5}
     # of 12 lines at each q; on the others the half step is past the engine limit
-    assert [int(n) for n in (rise == 0.5).sum(axis=(1, 2))] == [6, 5, 6, 8]
+    assert [int(n) for n in (rise == 0.5).sum(axis=(1, 2))] == [6, 5, 6, 7, 8]
     # each inserted trim is the bisection at a line's top or in a hole (a stalled grid point)
     inserted = refined.drop_sel(acceleration=coarse["acceleration"].values)
     status = inserted["status"].values
@@ -93,9 +93,10 @@ def test_the_refined_fit_agrees_better_with_trims_at_the_coarse_optimum(maps):
 def test_the_optima_move_by_at_most_one_and_a_half_percent_and_fuel_still_falls_with_q(maps):
     """The grid envelope's bias on the optimum: -1.43 % at 80 kPa and -0.92 % at 90 kPa (their
     Mach 4.5 and 5 lines trim half a step higher with half tanks, where the ascent is
-    slowest), -0.24 % at 85 kPa (only Mach 4.5 does), +0.48 % at 100 kPa (neither does; the
-    refit raises the fuel flow near the top). The fuel still falls at every step up in q,
-    and 100 kPa stays the best, by 2.9 % over 90 kPa instead of 4.2 %."""
+    slowest), -0.24 % at 85 kPa (only Mach 4.5 does), +0.01 % at 95 kPa (only Mach 5 does,
+    with a hole at 0.5 m/s^2), +0.48 % at 100 kPa (neither does; the refit raises the fuel
+    flow near the top). The fuel still falls at every step up in q, and 100 kPa stays the
+    best, by 1.6 % over 95 kPa and 2.9 % over 90 kPa (coarse: 2.1 and 4.2 %)."""
     refined, coarse = maps
     fuel = {}
     for name, ds in (("refined", refined), ("coarse", coarse)):
@@ -131,3 +132,25 @@ def test_a_cubic_in_a_is_no_substitute_for_the_refined_trims(maps):
     assert rms(quadratic) < 0.5 * rms(cubic)
     assert np.sum(np.abs(cubic) < np.abs(quadratic)) == 1
     assert errors(coarse, 3)[-1] == pytest.approx(0.0205, abs=0.001)
+
+
+def test_on_the_refined_lines_free_altitude_dips_only_at_mach_4_5(maps):
+    """The coarse map's free path A left 100 kPa at Mach 4.5 and 5.5, where the 95 and 100 kPa
+    grid envelopes tie (docs/studies.md). Refined, 100 kPa's half-tank Mach 5.5 line reaches
+    6.5 m/s^2 and 95 kPa's does not, and the dip at Mach 5.5 is gone; at Mach 4.5 neither
+    line rises and A still starts at 94.8 kPa, 0.026 % below the 100 kPa optimum (q bounds
+    80-100 kPa, the refined lines' range). B, held at 100 kPa at both ends, burns what the
+    100 kPa optimum burns to 1e-5."""
+    refined, _ = maps
+    surrogate = Surrogate.from_map(refined)
+    best = optimum(surrogate, 100e3).fuel_used
+    free = {"A": optimum(surrogate, "free", dynamic_pressure_bounds=(80e3, 100e3)),
+            "B": optimum(surrogate, "free", dynamic_pressure_bounds=(80e3, 100e3),
+                         dynamic_pressure_start=100e3, dynamic_pressure_end=100e3)}
+    for path in free.values():
+        assert path.fuel_used <= best * (1 + 1e-9)
+        q, mach = np.asarray(path.dynamic_pressure), np.asarray(path.mach)
+        assert np.all(mach[q < 100e3 - 1.0] < 4.65)  # no dip left at Mach 5.5
+    assert free["A"].fuel_used / best - 1.0 == pytest.approx(-2.6e-4, abs=0.5e-4)
+    assert free["A"].dynamic_pressure[0] == pytest.approx(94.8e3, abs=0.2e3)
+    assert free["B"].fuel_used == pytest.approx(best, rel=1e-5)
