@@ -51,6 +51,31 @@ def optimum(surrogate, q, **options):
                            **options)
 
 
+@pytest.fixture(scope="module")
+def retrim_errors(maps):
+    """Relative error of a map's fit at the re-trims, ``(dataset, degree) -> array``.
+
+    The fuel fraction at each re-trim is the coarse 100 kPa optimum's at its Mach number
+    (where session 14 trimmed), found once for every fit compared.
+    """
+    _, coarse = maps
+    path = optimum(Surrogate.from_map(coarse), 100e3)
+    fuel = np.interp([m for m, _, _ in RETRIMS], path.mach, path.fuel_fraction)
+    trimmed = np.array([t for _, _, t in RETRIMS])
+
+    def errors(ds, degree=2):
+        surrogate = Surrogate.from_map(ds, degree=degree)
+        predicted = [float(surrogate.fuel_mass_flow(m, a, f, 100e3))
+                     for (m, a, _), f in zip(RETRIMS, fuel, strict=True)]
+        return np.array(predicted) / trimmed - 1.0
+
+    return errors
+
+
+def rms(errors):
+    return float(np.sqrt(np.mean(errors ** 2)))
+
+
 def test_the_grid_points_are_the_shipped_map_s_and_the_top_moves_by_at_most_a_half_step(maps):
     refined, coarse = maps
     assert refined.attrs["refine_envelope"] == 1 and refined.sizes["acceleration"] == 21
@@ -72,22 +97,15 @@ def test_the_grid_points_are_the_shipped_map_s_and_the_top_moves_by_at_most_a_ha
     assert np.all((a < top)[status == "interior"])
 
 
-def test_the_refined_fit_agrees_better_with_trims_at_the_coarse_optimum(maps):
+def test_the_refined_fit_agrees_better_with_trims_at_the_coarse_optimum(maps, retrim_errors):
     """Near the envelope the fuel flow rises faster than the coarse line's quadratic: the
     half-step trims sit 0.2-4.4 % above its continuation, and the refined fit meets the
     re-trims at the optimum's nodes to 0.7 % (the coarse one to 2.0 %)."""
     refined, coarse = maps
-    by_map = {}
-    for name, ds in (("refined", refined), ("coarse", coarse)):
-        surrogate = Surrogate.from_map(ds)
-        path = optimum(Surrogate.from_map(coarse), 100e3)
-        f = np.interp([m for m, _, _ in RETRIMS], path.mach, path.fuel_fraction)
-        predicted = [float(surrogate.fuel_mass_flow(m, a, fi, 100e3))
-                     for (m, a, _), fi in zip(RETRIMS, f, strict=True)]
-        by_map[name] = np.array(predicted) / [t for _, _, t in RETRIMS] - 1.0
+    by_map = {"refined": retrim_errors(refined), "coarse": retrim_errors(coarse)}
     assert np.max(np.abs(by_map["refined"])) < 0.007
     assert np.max(np.abs(by_map["coarse"])) == pytest.approx(0.020, abs=0.001)
-    assert np.sqrt(np.mean(by_map["refined"] ** 2)) < 0.5 * np.sqrt(np.mean(by_map["coarse"] ** 2))
+    assert rms(by_map["refined"]) < 0.5 * rms(by_map["coarse"])
 
 
 def test_the_optima_move_by_at_most_one_and_a_half_percent_and_fuel_still_falls_with_q(maps):
@@ -110,28 +128,16 @@ def test_the_optima_move_by_at_most_one_and_a_half_percent_and_fuel_still_falls_
     assert by_q == sorted(by_q, reverse=True)
 
 
-def test_a_cubic_in_a_is_no_substitute_for_the_refined_trims(maps):
+def test_a_cubic_in_a_is_no_substitute_for_the_refined_trims(maps, retrim_errors):
     """docs/models/surrogate.md, Limits: on the refined lines a cubic follows the trims'
     scatter and meets the re-trims worse than the default quadratic (0.90 % against 0.33 %
     RMS); on the coarse lines it overshoots at the Mach 6.8 node (+2.05 %)."""
     refined, coarse = maps
-    path = optimum(Surrogate.from_map(coarse), 100e3)
-    f = np.interp([m for m, _, _ in RETRIMS], path.mach, path.fuel_fraction)
-
-    def errors(ds, degree):
-        surrogate = Surrogate.from_map(ds, degree=degree)
-        predicted = [float(surrogate.fuel_mass_flow(m, a, fi, 100e3))
-                     for (m, a, _), fi in zip(RETRIMS, f, strict=True)]
-        return np.array(predicted) / [t for _, _, t in RETRIMS] - 1.0
-
-    def rms(e):
-        return float(np.sqrt(np.mean(e ** 2)))
-
-    quadratic, cubic = errors(refined, 2), errors(refined, 3)
+    quadratic, cubic = retrim_errors(refined, 2), retrim_errors(refined, 3)
     assert rms(cubic) == pytest.approx(0.0090, abs=0.0005)
     assert rms(quadratic) < 0.5 * rms(cubic)
     assert np.sum(np.abs(cubic) < np.abs(quadratic)) == 1
-    assert errors(coarse, 3)[-1] == pytest.approx(0.0205, abs=0.001)
+    assert retrim_errors(coarse, 3)[-1] == pytest.approx(0.0205, abs=0.001)
 
 
 def test_on_the_refined_lines_free_altitude_dips_only_at_mach_4_5(maps):
