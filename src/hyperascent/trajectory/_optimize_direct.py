@@ -130,8 +130,7 @@ def direct_schedule(problem: Problem, starts: list[np.ndarray], max_iterations: 
                              constraints=[{"type": "ineq", "fun": margin,
                                            "jac": margin_jacobian}],
                              options={"maxiter": max_iterations, "ftol": 1e-12})
-            projected = problem.march(lambda i, f, x=found.x: float(np.clip(
-                x[i], problem.min_acceleration, problem.checked_envelope(i, f))))
+            projected = problem.follow_envelope(found.x, problem.min_acceleration)
             used = float(problem.fuel_profile(projected).burnt[-1])
         except (ConvergenceError, InputError) as error:  # e.g. a query the model refuses
             failure = error

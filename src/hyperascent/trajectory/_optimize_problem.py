@@ -249,6 +249,53 @@ class Problem:
             rate = float(self.flow(i, a[i], self.fraction(burnt))) / a[i]
         return a
 
+    def follow_envelope(self, target, lowest: float = -np.inf, max_sweeps: int = 50
+                        ) -> np.ndarray:
+        """a_i = max(lowest, min(target_i, a_max(M_i, f_i))) at every node, the fuel following.
+
+        The same schedule as :meth:`march` with that rule (and with
+        :meth:`checked_envelope`), found for all nodes at once: fixed-point
+        sweeps a → f(a) (:meth:`fuel_profile`) → a, which contract because the
+        envelope changes little with the fuel burnt; until a is unchanged to
+        1e-13 relative. Where a sweep meets a node with no feasible envelope
+        (NaN or below ``min_acceleration``) or a fuel that does not converge or
+        that the model refuses, or the sweeps do not settle, it marches node after
+        node instead (which raises the march's InputError
+        if the vehicle cannot trim there with the fuel it has).
+
+        Parameters
+        ----------
+        target : array_like
+            Wanted a_i [m/s^2] (``numpy.inf``: the envelope).
+        lowest : float
+            Lower bound of a_i [m/s^2] (``min_acceleration`` for a projected optimum).
+        max_sweeps : int
+            Sweeps before marching.
+
+        Returns
+        -------
+        numpy.ndarray
+            The accelerations a_1..a_n [m/s^2].
+        """
+        target = np.broadcast_to(np.asarray(target, dtype=float), (self.path.size,))
+        nodes = np.arange(self.path.size)
+        top = self.envelope(nodes, np.full(self.path.size, self.fuel_fraction_start))
+        if np.all(np.isfinite(top)) and np.all(top >= self.min_acceleration):
+            a = np.maximum(lowest, np.minimum(target, top))
+            for _ in range(max_sweeps):
+                try:
+                    top = self.envelope(nodes, self.fuel_profile(a).fraction)
+                except (ConvergenceError, InputError):  # the march says where and why
+                    break
+                if not (np.all(np.isfinite(top)) and np.all(top >= self.min_acceleration)):
+                    break
+                new = np.maximum(lowest, np.minimum(target, top))
+                if np.all(np.abs(new - a) <= 1e-13 * np.maximum(1.0, np.abs(a))):
+                    return new
+                a = new
+        return self.march(lambda i, f: max(lowest, min(float(target[i]),
+                                                       self.checked_envelope(i, f))))
+
     def _node_fuel(self, i: int, a: float, burnt: float, rate: float, step: float) -> float:
         """u_i from u_i−1 and r_i−1 with a_i given: the implicit trapezoid of Eq. (15).
 

@@ -37,7 +37,7 @@ def max_acceleration_schedule(problem: Problem) -> np.ndarray:
     numpy.ndarray
         a_i at each node [m/s^2].
     """
-    return problem.march(problem.checked_envelope)
+    return problem.follow_envelope(np.inf)
 
 
 def constant_schedule(problem: Problem, acceleration: float) -> np.ndarray:
@@ -55,7 +55,7 @@ def constant_schedule(problem: Problem, acceleration: float) -> np.ndarray:
     numpy.ndarray
         a_i = min(acceleration, a_max(M_i, f_i, q)) [m/s^2] (paper Table 2, note b).
     """
-    return problem.march(lambda i, f: min(acceleration, problem.checked_envelope(i, f)))
+    return problem.follow_envelope(acceleration)
 
 
 def best_ratio(problem: Problem, node: int, fraction: float) -> float:

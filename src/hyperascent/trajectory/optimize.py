@@ -7,7 +7,9 @@ the fuel flow following the fuel on board. Methods:
 
 ``"direct"``
     minimise Eq. (15) over a_1..a_n subject to a_min <= a_i <= a_max(M_i, f_i, q)
-    with SLSQP from many starts and exact gradients (§III.D).
+    from many starts with exact gradients (§III.D): SLSQP on a_1..a_n (``solver="slsqp"``)
+    or Ipopt through CasADi on a_1..a_n and the fuel burnt at each node
+    (``solver="ipopt"``, sparse; :mod:`hyperascent.trajectory._optimize_ipopt`).
 ``"sequential"``
     at each node the a that minimises mdot_f / a (Eq. 20) within the envelope,
     marched in speed with the fuel on board (§III.D).
@@ -30,6 +32,7 @@ from hyperascent.errors import InputError, require_in_range
 from hyperascent.trajectory._optimize_direct import direct_schedule, start_schedules
 from hyperascent.trajectory._optimize_free import free_path, free_schedule
 from hyperascent.trajectory._optimize_inputs import checked_count, checked_free, checked_problem
+from hyperascent.trajectory._optimize_ipopt import ipopt_schedule
 from hyperascent.trajectory._optimize_problem import Problem
 from hyperascent.trajectory._optimize_rules import (
     constant_schedule,
@@ -39,10 +42,12 @@ from hyperascent.trajectory._optimize_rules import (
 from hyperascent.trajectory.dynamic_programming import dynamic_programming_schedule
 from hyperascent.trajectory.schedule import Trajectory, build_trajectory
 
-__all__ = ["METHODS", "optimize_ascent"]
+__all__ = ["METHODS", "SOLVERS", "optimize_ascent"]
 
 #: The method names :func:`optimize_ascent` accepts.
 METHODS = ("direct", "sequential", "max_acceleration", "constant", "dynamic_programming")
+#: The solvers of ``method="direct"`` at constant q.
+SOLVERS = ("slsqp", "ipopt")
 
 
 def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure: float | str,
@@ -53,7 +58,8 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
                     dynamic_pressure_bounds: tuple[float, float] = (50e3, 100e3),
                     dynamic_pressure_start: float | None = None,
                     dynamic_pressure_end: float | None = None,
-                    max_flight_path_angle: float = np.radians(4.0)) -> Trajectory:
+                    max_flight_path_angle: float = np.radians(4.0),
+                    solver: str = "slsqp") -> Trajectory:
     """Acceleration schedule from ``mach_start`` to ``mach_end`` at constant dynamic pressure.
 
     Parameters
@@ -98,6 +104,11 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
         q fixed at the first / last node of a free-altitude path [Pa]; None: free.
     max_flight_path_angle : float
         Largest |γ| of a free-altitude path [rad] (paper: 4°).
+    solver : {"slsqp", "ipopt"}
+        Solver of ``method="direct"`` at constant q: SciPy's SLSQP on a_1..a_n
+        (dense; seconds up to a few hundred nodes) or Ipopt through CasADi on
+        a_1..a_n and u_1..u_n (sparse; for large n, docs/models/trajectory.md).
+        A free-altitude path uses SLSQP.
 
     Returns
     -------
@@ -130,16 +141,22 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
                                 fuel_fraction_start, method, nodes, acceleration, starts,
                                 min_acceleration, spacing, seed, levels,
                                 dynamic_pressure_bounds, dynamic_pressure_start,
-                                dynamic_pressure_end, max_flight_path_angle)
+                                dynamic_pressure_end, max_flight_path_angle, solver)
 
 
 def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fraction_start, method,
                      nodes, acceleration, starts, min_acceleration, spacing, seed, levels,
                      dynamic_pressure_bounds, dynamic_pressure_start, dynamic_pressure_end,
-                     max_flight_path_angle) -> Trajectory:
+                     max_flight_path_angle, solver) -> Trajectory:
     """:func:`optimize_ascent` without the BLAS thread limit (same arguments, in order)."""
     if method not in METHODS:
         raise InputError("method", method, "one of " + ", ".join(repr(m) for m in METHODS))
+    if solver not in SOLVERS:
+        raise InputError("solver", solver, "one of " + ", ".join(repr(m) for m in SOLVERS))
+    free = isinstance(dynamic_pressure, str) and dynamic_pressure == "free"
+    if solver != "slsqp" and (method != "direct" or free):
+        raise InputError("solver", solver, "'slsqp' unless method = 'direct' at a constant "
+                         "dynamic_pressure")
     if method == "constant":
         if acceleration is None:
             raise InputError("acceleration", None, "a number > 0 m/s^2 for method = 'constant'")
@@ -149,7 +166,7 @@ def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fractio
         raise InputError("acceleration", acceleration, "None unless method = 'constant'")
     count = checked_count("starts", starts, 1)
     levels = checked_count("levels", levels, 2)
-    if isinstance(dynamic_pressure, str) and dynamic_pressure == "free":
+    if free:
         if method != "direct":
             raise InputError("method", method, "'direct' when dynamic_pressure = 'free'")
         problem, q_low, q_high, angle = checked_free(
@@ -183,7 +200,8 @@ def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fractio
     first = np.where(np.isfinite(first), first, envelope)
     guesses = start_schedules(problem, np.maximum(first, problem.min_acceleration), count, seed,
                               [sequential, envelope])
-    a, converged, message = direct_schedule(problem, guesses)
+    optimiser = ipopt_schedule if solver == "ipopt" else direct_schedule
+    a, converged, message = optimiser(problem, guesses)
     return build_trajectory(problem, a, method=method, converged=converged, message=message)
 
 
