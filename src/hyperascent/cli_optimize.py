@@ -83,6 +83,9 @@ def _checked(args) -> dict:
     if q == "free" and args.method not in ("all", "direct"):
         raise OptimizeCommandError(f"--method {args.method} with --q-kpa free: free altitude "
                                    "is optimised by the direct method only")
+    if q == "free" and args.solver != "slsqp":
+        raise OptimizeCommandError(f"--solver {args.solver} with --q-kpa free: free altitude "
+                                   "is optimised with slsqp only")
     if not (math.isfinite(args.fuel) and 0.0 < args.fuel <= 1.0):
         raise OptimizeCommandError(f"--fuel {args.fuel:g}: a fuel fraction in (0, 1] "
                                    "(fuel on board at the start)")
@@ -184,7 +187,9 @@ def _constant_q_runs(surrogate, mach_start, mach_end, q, args, methods, accelera
             try:
                 trajectory = optimize_ascent(surrogate, mach_start, mach_end, q,
                                              fuel_fraction_start=args.fuel, method=method,
-                                             nodes=args.nodes, **extra)
+                                             nodes=args.nodes, **extra,
+                                             **({"solver": args.solver}
+                                                if method == "direct" else {}))
             except HyperAscentError as error:  # this schedule cannot be flown: say why
                 if len(methods) == 1 and len(runs) == 1:
                     raise
@@ -248,7 +253,7 @@ def add_optimize_parser(subparsers, parser_class=None) -> argparse.ArgumentParse
     argparse.ArgumentParser
         The ``optimize`` parser; its ``handler`` default runs the command.
     """
-    from hyperascent.trajectory.optimize import METHODS
+    from hyperascent.trajectory.optimize import METHODS, SOLVERS
 
     parser = subparsers.add_parser(
         "optimize",
@@ -283,6 +288,9 @@ def add_optimize_parser(subparsers, parser_class=None) -> argparse.ArgumentParse
                         help="accelerations of the constant schedules [m/s^2] "
                         "(default 1,2,3,4)")
     parser.add_argument("--nodes", type=int, default=31, help="nodes in speed (default 31)")
+    parser.add_argument("--solver", default="slsqp", choices=SOLVERS,
+                        help="solver of the direct method at constant q: slsqp (default) or "
+                        "ipopt (CasADi; sparse, for hundreds of nodes and more)")
     parser.add_argument("--scram-only", action="store_true",
                         help="treat ram-mode points of the map as infeasible")
     parser.add_argument("--out", metavar="FILE",

@@ -13,6 +13,7 @@ tests of the trajectory layer use the same map.
 
 from __future__ import annotations
 
+import importlib.util
 from types import SimpleNamespace
 
 import numpy as np
@@ -133,6 +134,19 @@ def run_trajectory_benchmarks(repeats: int = 3, nodes: int = 50) -> list[dict]:
         results.append({"name": f"optimize_ascent {method}: Mach 7 -> 13, n = {nodes}",
                          **timing, "per_second": 1.0 / timing["median"],
                          "fuel_used": float(trajectories[method].fuel_used)})
+    # the two solvers of the direct method as n grows: SLSQP's dense subproblems (O(n^3))
+    # against Ipopt's sparse full-space form (CasADi, when installed)
+    solvers = ("slsqp", "ipopt") if importlib.util.find_spec("casadi") else ("slsqp",)
+    for count, solver in [(n, s) for n in (nodes, 200, 1000) for s in solvers]:
+        if (count, solver) in ((nodes, "slsqp"), (1000, "slsqp")):  # above; 1000: ~1.5 min
+            continue
+        def solve(count=count, solver=solver):
+            trajectories[count, solver] = optimize_ascent(
+                surrogate, 7.0, 13.0, 100e3, method="direct", nodes=count, solver=solver)
+        timing = time_call(solve, repeats=repeats, warmup=0)
+        results.append({"name": f"optimize_ascent direct ({solver}): Mach 7 -> 13, n = {count}",
+                         **timing, "per_second": 1.0 / timing["median"],
+                         "fuel_used": float(trajectories[count, solver].fuel_used)})
     best = trajectories["direct"]
     sim = time_call(lambda: simulate(TankOnly(), best, trim_function=closed_form_trim),
                     repeats=repeats)

@@ -48,6 +48,15 @@ def test_optimize_json_has_every_schedule_and_the_optima_agree(map_file, capsys,
     assert out.is_file()
 
 
+def test_ipopt_solver_finds_the_slsqp_optimum(map_file, capsys):
+    pytest.importorskip("casadi")
+    common = ["--map", str(map_file), "--nodes", "21", "--method", "direct"]
+    slsqp = run_json(capsys, *common)["results"][0]
+    ipopt = run_json(capsys, *common, "--solver", "ipopt")["results"][0]
+    assert "Ipopt" in ipopt["message"] and "SLSQP" in slsqp["message"]
+    assert ipopt["fuel_used_kg"] == pytest.approx(slsqp["fuel_used_kg"], rel=1e-8)
+
+
 def test_the_constant_schedule_fuel_is_the_closed_form_integral(map_file, capsys):
     """At constant a, dm/dt = -c (1 + K m / C) (C the tank capacity): m(t) is exponential."""
     from hyperascent.atmosphere import altitude_for_dynamic_pressure, us76
@@ -126,6 +135,7 @@ def test_free_altitude_human_output_lists_q_at_the_nodes(multi_q_map_file, capsy
     (["--q-kpa", "-5"], ["--q-kpa -5", "> 0 kPa"]),
     (["--q-kpa", "free", "--q-bounds", "100:50"], ["--q-bounds 100:50", "LOW < HIGH"]),
     (["--q-kpa", "free", "--method", "sequential"], ["--method sequential", "direct"]),
+    (["--q-kpa", "free", "--solver", "ipopt"], ["--solver ipopt", "slsqp"]),
 ])
 def test_bad_free_altitude_options_are_named(args, words, capsys, tmp_path):
     status = cli.main(["optimize", "--map", str(tmp_path / "none.nc"), *args])
