@@ -140,7 +140,8 @@ REVERSED_AXES = {"--mach": "13:7:7", "--accel": "6:0:7", "--fuel": "1:0:3", "--q
 NOT_NUMERIC = {"--vehicle", "--stl", "--figures", "--format", "--output", "--store", "--out",
                "--scheduler", "--line", "--json", "--no-warm-start", "--version",
                "--map", "--surrogate", "--method", "--scram-only", "--point",
-               "--engine-mode", "--stop-at-limit", "--figure", "--seed-from", "--list"}
+               "--engine-mode", "--stop-at-limit", "--figure", "--seed-from", "--list",
+               "--solver"}
 
 
 def run(*args: str, cwd=None) -> subprocess.CompletedProcess:

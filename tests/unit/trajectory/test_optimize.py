@@ -420,3 +420,30 @@ def test_free_altitude_with_no_trimmable_q_names_the_bounds():
     with pytest.raises(InputError, match="dynamic_pressure_bounds"):
         optimize_ascent(model, 7.0, 9.0, "free", 0.5, "direct", nodes=5,
                         dynamic_pressure_bounds=(50e3, 65e3))
+
+
+@pytest.mark.parametrize("model", [HEAVY, _HeavyLateModel(top=3.0, fuel_capacity=10000.0)],
+                         ids=["heavy", "holes at the starting fuel"])
+def test_all_node_sweeps_equal_the_node_by_node_march(model):
+    """Sequential, envelope, constant and projection rules: the sweeps (or their fallback to
+    the march, where the envelope has holes at the starting fuel) give the march's schedule."""
+    from hyperascent.trajectory._optimize_rules import best_ratio, sequential_schedule
+
+    f0 = 0.45 if isinstance(model, _HeavyLateModel) else 1.0
+    problem = checked_problem(model, 7.0, 10.0, Q, f0, 17, None, "speed")
+    marched = problem.march(lambda i, f: best_ratio(problem, i, f))
+    np.testing.assert_allclose(sequential_schedule(problem), marched, atol=1e-6)
+    target = np.linspace(0.3, 6.0, 17)
+    for wanted, low in ((np.inf, -np.inf), (2.0, -np.inf), (target, 0.1)):
+        each = np.broadcast_to(wanted, 17)
+        rule = problem.march(lambda i, f, w=each, low=low: max(
+            low, min(float(w[i]), problem.checked_envelope(i, f))))
+        np.testing.assert_allclose(problem.follow_envelope(wanted, low), rule, rtol=1e-10)
+
+
+def test_envelope_too_low_with_the_fuel_of_a_sweep_still_names_the_node():
+    """The sweeps hand a node the vehicle cannot trim to the march, whose error names it."""
+    model = QuadraticModel(top=0.05)
+    problem = checked_problem(model, 7.0, 9.0, Q, 1.0, 5, None, "speed")
+    with pytest.raises(InputError, match="min_acceleration"):
+        problem.follow_envelope(np.inf)
