@@ -14,6 +14,7 @@ printed beside it.
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import math
 from pathlib import Path
@@ -97,7 +98,25 @@ def _checked(args) -> dict:
         if value is not None and not (math.isfinite(value) and value > 0.0):
             raise OptimizeCommandError(f"{option} {value:g}: a dynamic pressure > 0 kPa")
     return {"mach": _mach_range(args.mach), "accelerations": _float_list("--accel", args.accel),
-            "q": q, "q_bounds": _q_bounds(args.q_bounds)}
+            "q": q, "q_bounds": _q_bounds(args.q_bounds),
+            "convergence": _node_counts(args.convergence, q)}
+
+
+def _node_counts(text, q) -> tuple[int, ...] | None:
+    """``--convergence N1,N2,...``: two or more increasing node counts >= 2, constant q."""
+    if text is None:
+        return None
+    if q == "free":
+        raise OptimizeCommandError(f"--convergence {text}: at a constant q only (not with "
+                                   "--q-kpa free)")
+    try:
+        counts = tuple(int(part) for part in text.split(","))
+    except ValueError:
+        counts = ()
+    if len(counts) < 2 or min(counts) < 2 or any(b <= a for a, b in itertools.pairwise(counts)):
+        raise OptimizeCommandError(f"--convergence {text}: two or more strictly increasing "
+                                   "node counts >= 2, e.g. 26,51,101")
+    return counts
 
 
 def _surrogate(args):
@@ -173,7 +192,11 @@ def _command_optimize(args: argparse.Namespace) -> None:
                                       checked["accelerations"])
     if all(row["fuel_used_kg"] is None for row in rows):
         raise OptimizeCommandError(f"no schedule can fly this ascent: {rows[0]['message']}")
-    _write_and_print(args, surrogate, mach_start, mach_end, q, rows, best, methods)
+    node_study = None
+    if checked["convergence"] is not None:
+        node_study = _node_study(surrogate, mach_start, mach_end, q, args, methods[0],
+                                      checked["convergence"], checked["accelerations"])
+    _write_and_print(args, surrogate, mach_start, mach_end, q, rows, best, methods, node_study)
 
 
 def _constant_q_runs(surrogate, mach_start, mach_end, q, args, methods, accelerations):
@@ -201,7 +224,25 @@ def _constant_q_runs(surrogate, mach_start, mach_end, q, args, methods, accelera
     return rows, best
 
 
-def _write_and_print(args, surrogate, mach_start, mach_end, q, rows, best, methods):
+def _node_study(surrogate, mach_start, mach_end, q, args, method, counts, accelerations):
+    """Run the first method at each node count (node_convergence); return a JSON-ready dict."""
+    from hyperascent.trajectory.convergence import node_convergence
+
+    extra = {"acceleration": accelerations[0]} if method == "constant" else {}
+    if method == "direct":
+        extra["solver"] = args.solver
+    study = node_convergence(surrogate, mach_start, mach_end, q, args.fuel, method,
+                             nodes=counts, **extra)
+    return {"method": method, "nodes": [int(n) for n in study.nodes],
+            "fuel_used_kg": [float(v) for v in study.fuel_used],
+            "change_kg": [None if math.isnan(v) else float(v) for v in study.change],
+            "observed_order": [None if math.isnan(v) else float(v)
+                               for v in study.observed_order],
+            "extrapolated_kg": study.extrapolated, "table": study.table()}
+
+
+def _write_and_print(args, surrogate, mach_start, mach_end, q, rows, best, methods,
+                     node_study=None):
     if args.out and best is None:
         raise OptimizeCommandError(f"--out {args.out}: nothing to write, {methods[0]} could not "
                                    f"fly this ascent ({rows[0]['message']})")
@@ -215,10 +256,12 @@ def _write_and_print(args, surrogate, mach_start, mach_end, q, rows, best, metho
             raise OptimizeCommandError(f"--out {out}: cannot write: "
                                        f"{error.strerror or error}") from None
     if args.json:
-        print(json.dumps({"mach": [mach_start, mach_end], "dynamic_pressure_pa": q,
-                          "fuel_fraction_start": args.fuel,
-                          "provenance": dict(surrogate.provenance), "results": rows,
-                          "out": args.out}, indent=2, default=str))
+        payload = {"mach": [mach_start, mach_end], "dynamic_pressure_pa": q,
+                   "fuel_fraction_start": args.fuel, "provenance": dict(surrogate.provenance),
+                   "results": rows, "out": args.out}
+        if node_study is not None:
+            payload["node_convergence"] = {k: v for k, v in node_study.items() if k != "table"}
+        print(json.dumps(payload, indent=2, default=str))
         return
     where = "free altitude" if q == "free" else f"q = {q / 1e3:g} kPa"
     print(f"Mach {mach_start:g} -> {mach_end:g} at {where}, "
@@ -234,6 +277,9 @@ def _write_and_print(args, surrogate, mach_start, mach_end, q, rows, best, metho
     if q == "free":
         print("free-altitude q at the nodes [kPa]: "
               + " ".join(f"{v:.1f}" for v in rows[-1]["dynamic_pressure_kpa"]))
+    if node_study is not None:
+        print(f"\nnode convergence of {node_study['method']}:")
+        print(node_study["table"])
     if args.out:
         print(f"wrote {args.out} ({rows[-1]['method'] if q == 'free' else methods[0]})")
 
@@ -291,6 +337,10 @@ def add_optimize_parser(subparsers, parser_class=None) -> argparse.ArgumentParse
     parser.add_argument("--solver", default="slsqp", choices=SOLVERS,
                         help="solver of the direct method at constant q: slsqp (default) or "
                         "ipopt (CasADi; sparse, for hundreds of nodes and more)")
+    parser.add_argument("--convergence", metavar="N1,N2,...",
+                        help="also optimise the first method at these node counts and print "
+                        "the change, the observed order and Richardson's error estimate "
+                        "(e.g. 26,51,101)")
     parser.add_argument("--scram-only", action="store_true",
                         help="treat ram-mode points of the map as infeasible")
     parser.add_argument("--out", metavar="FILE",

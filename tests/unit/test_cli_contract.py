@@ -118,6 +118,7 @@ BAD_VALUES = {
     "--q-bounds": ["100:50"],
     "--q-start": ["-5"],
     "--q-end": ["-5"],
+    "--convergence": ["51,26", "1,5", "26"],
     "--accel": ["nan"],
     "--fuel": ["1.5"],
     "--altitude-km": ["-100"],

@@ -7,12 +7,15 @@
 - :mod:`~hyperascent.trajectory.optimize`: :func:`optimize_ascent`, the direct,
   sequential, dynamic-programming, maximum- and constant-acceleration schedules
   and free altitude, giving a :class:`Trajectory`;
+- :mod:`~hyperascent.trajectory.convergence`: :func:`node_convergence`, one ascent at
+  rising node counts with the observed order and Richardson's estimate of the error;
 - :mod:`~hyperascent.trajectory.simulate`: :func:`simulate`, a schedule flown in
   time with the full vehicle model, trimming along the way.
 """
 
 from __future__ import annotations
 
+from hyperascent.trajectory.convergence import NodeConvergence, node_convergence
 from hyperascent.trajectory.fuel import FuelHistory, fuel_history, fuel_used, segment_times
 from hyperascent.trajectory.optimize import METHODS, optimize_ascent
 from hyperascent.trajectory.protocol import FuelFlowModel
@@ -25,11 +28,13 @@ __all__ = [
     "FitError",
     "FuelFlowModel",
     "FuelHistory",
+    "NodeConvergence",
     "Simulation",
     "Surrogate",
     "Trajectory",
     "fuel_history",
     "fuel_used",
+    "node_convergence",
     "optimize_ascent",
     "segment_times",
     "simulate",

@@ -57,6 +57,20 @@ def test_ipopt_solver_finds_the_slsqp_optimum(map_file, capsys):
     assert ipopt["fuel_used_kg"] == pytest.approx(slsqp["fuel_used_kg"], rel=1e-8)
 
 
+def test_convergence_reports_the_trapezoid_s_order(map_file, capsys):
+    payload = run_json(capsys, "--map", str(map_file), "--method", "sequential",
+                       "--nodes", "11", "--convergence", "6,11,21")
+    study = payload["node_convergence"]
+    assert study["method"] == "sequential" and study["nodes"] == [6, 11, 21]
+    assert study["change_kg"][0] is None and study["observed_order"][:2] == [None, None]
+    assert payload["results"][0]["fuel_used_kg"] == pytest.approx(study["fuel_used_kg"][1],
+                                                                  rel=1e-12)
+    status = cli.main(["optimize", "--map", str(map_file), "--method", "sequential",
+                       "--convergence", "6,11,21"])
+    out = capsys.readouterr().out
+    assert status == 0 and "node convergence of sequential:" in out and "Richardson" in out
+
+
 def test_the_constant_schedule_fuel_is_the_closed_form_integral(map_file, capsys):
     """At constant a, dm/dt = -c (1 + K m / C) (C the tank capacity): m(t) is exponential."""
     from hyperascent.atmosphere import altitude_for_dynamic_pressure, us76
@@ -136,6 +150,7 @@ def test_free_altitude_human_output_lists_q_at_the_nodes(multi_q_map_file, capsy
     (["--q-kpa", "free", "--q-bounds", "100:50"], ["--q-bounds 100:50", "LOW < HIGH"]),
     (["--q-kpa", "free", "--method", "sequential"], ["--method sequential", "direct"]),
     (["--q-kpa", "free", "--solver", "ipopt"], ["--solver ipopt", "slsqp"]),
+    (["--q-kpa", "free", "--convergence", "6,11"], ["--convergence 6,11", "constant q"]),
 ])
 def test_bad_free_altitude_options_are_named(args, words, capsys, tmp_path):
     status = cli.main(["optimize", "--map", str(tmp_path / "none.nc"), *args])
