@@ -71,3 +71,15 @@ def test_mach_11_is_reached_only_from_half_tanks_on_the_envelope(surrogate):
                         acceleration=1.0)
     with pytest.raises(InputError, match="enough fuel for the schedule"):
         optimize_ascent(surrogate, 7.0, 11.0, 100e3, 0.4, "direct", nodes=21)
+
+
+@pytest.mark.parametrize(("mach_end", "fuel"), [(10.0, 0.5), (11.0, 0.5)])
+def test_ipopt_finds_the_slsqp_optimum_on_the_paper_grid(surrogate, mach_end, fuel):
+    """The sparse full-space path and SLSQP's dense one meet to 1e-9 (measured 2.6e-10) also
+    where half tanks just reach Mach 11 (docs/models/trajectory.md)."""
+    pytest.importorskip("casadi")
+    runs = [optimize_ascent(surrogate, 7.0, mach_end, 100e3, fuel, "direct", nodes=21,
+                            starts=3, solver=solver) for solver in ("slsqp", "ipopt")]
+    assert all(run.converged for run in runs)
+    assert runs[1].fuel_used == pytest.approx(runs[0].fuel_used, rel=1e-9)
+    np.testing.assert_allclose(runs[1].acceleration, runs[0].acceleration, atol=1e-5)
