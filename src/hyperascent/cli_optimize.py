@@ -195,7 +195,7 @@ def _command_optimize(args: argparse.Namespace) -> None:
     node_study = None
     if checked["convergence"] is not None:
         node_study = _node_study(surrogate, mach_start, mach_end, q, args, methods[0],
-                                      checked["convergence"], checked["accelerations"])
+                                 checked["convergence"], checked["accelerations"])
     _write_and_print(args, surrogate, mach_start, mach_end, q, rows, best, methods, node_study)
 
 
