@@ -1,7 +1,7 @@
-"""MAX-1B's envelope between the map's accelerations, resolved by bisection (session 16).
+"""MAX-1B's envelope between the map's accelerations, resolved by bisection (sessions 16-18).
 
-`examples/data/max1b_refined_q80-100_mach4.5-7.nc` is the shipped map's 80, 85, 90, 95
-and 100 kPa lines (a 0:10:11) with one level of envelope refinement
+`examples/data/max1b_refined_q50-100_mach4.5-7.nc` is the shipped map's eleven q lines,
+50 ... 100 kPa (a 0:10:11), with one level of envelope refinement
 (`hyperascent map --refine-envelope 1`, seeded from the shipped map's store): on
 each line one more trim half a step above its top, warm-started from it, and
 the inserted accelerations below the top recorded interior (docs/maps.md,
@@ -22,12 +22,21 @@ from hyperascent.trajectory.optimize import optimize_ascent
 from hyperascent.trajectory.surrogate import Surrogate
 
 DATA = Path(__file__).resolve().parents[3] / "examples" / "data"
-REFINED = DATA / "max1b_refined_q80-100_mach4.5-7.nc"
+REFINED = DATA / "max1b_refined_q50-100_mach4.5-7.nc"
 COARSE = DATA / "max1b_q50-100_mach4.5-7.nc"
-DYNAMIC_PRESSURES = (80e3, 85e3, 90e3, 95e3, 100e3)
+DYNAMIC_PRESSURES = (50e3, 55e3, 60e3, 65e3, 70e3, 75e3, 80e3, 85e3, 90e3, 95e3, 100e3)
 #: Direct optima [kg], 26 nodes in Mach number, half tanks (docs/studies.md): refined, coarse.
-QUOTED = {80e3: (2012.6, 2041.8), 85e3: (1982.8, 1987.6), 90e3: (1948.2, 1966.3),
+QUOTED = {50e3: (2532.0, 2579.3), 55e3: (2412.5, 2426.5), 60e3: (2264.9, 2343.8),
+          65e3: (2167.5, 2186.9), 70e3: (2107.9, 2114.7), 75e3: (2055.7, 2076.0),
+          80e3: (2012.6, 2041.8), 85e3: (1982.8, 1987.6), 90e3: (1948.2, 1966.3),
           95e3: (1924.2, 1924.0), 100e3: (1892.6, 1883.5)}
+#: Constant-acceleration schedules on the refined map [kg] (docs/studies.md).
+QUOTED_CONSTANT_A = {1.0: {50e3: 4282.9, 55e3: 4240.3, 60e3: 4217.9, 65e3: 4203.5,
+                           70e3: 4211.1, 75e3: 4229.1, 80e3: 4259.9, 85e3: 4281.1,
+                           90e3: 4316.8, 95e3: 4353.0, 100e3: 4398.5},
+                     2.0: {50e3: 2917.5, 55e3: 2887.0, 60e3: 2829.0, 65e3: 2813.8,
+                           70e3: 2800.1, 75e3: 2805.4, 80e3: 2806.6, 85e3: 2807.3,
+                           90e3: 2820.8, 95e3: 2830.8, 100e3: 2848.2}}
 #: `hyperascent trim --vehicle max1b --q-kpa 100` at nodes of the coarse map's 100 kPa
 #: optimum (session 14, docs/studies.md): (M, a [m/s^2], fuel flow [kg/s]), all ram mode.
 RETRIMS = ((4.8, 4.29, 7.186), (5.3, 5.69, 10.497), (5.8, 6.86, 15.555), (6.3, 7.37, 22.219),
@@ -85,7 +94,8 @@ def test_the_grid_points_are_the_shipped_map_s_and_the_top_moves_by_at_most_a_ha
     rise = (tops(refined) - tops(coarse)).values
     assert set(np.unique(rise)) == {0.0, 0.5}
     # of 12 lines at each q; on the others the half step is past the engine limit
-    assert [int(n) for n in (rise == 0.5).sum(axis=(1, 2))] == [6, 5, 6, 7, 8]
+    assert [int(n) for n in (rise == 0.5).sum(axis=(1, 2))] == [7, 4, 7, 5, 3, 7, 6, 5, 6, 7,
+                                                                 8]
     # each inserted trim is the bisection at a line's top or in a hole (a stalled grid point)
     inserted = refined.drop_sel(acceleration=coarse["acceleration"].values)
     status = inserted["status"].values
@@ -108,24 +118,48 @@ def test_the_refined_fit_agrees_better_with_trims_at_the_coarse_optimum(maps, re
     assert rms(by_map["refined"]) < 0.5 * rms(by_map["coarse"])
 
 
-def test_the_optima_move_by_at_most_one_and_a_half_percent_and_fuel_still_falls_with_q(maps):
-    """The grid envelope's bias on the optimum: -1.43 % at 80 kPa and -0.92 % at 90 kPa (their
-    Mach 4.5 and 5 lines trim half a step higher with half tanks, where the ascent is
-    slowest), -0.24 % at 85 kPa (only Mach 4.5 does), +0.01 % at 95 kPa (only Mach 5 does,
-    with a hole at 0.5 m/s^2), +0.48 % at 100 kPa (neither does; the refit raises the fuel
-    flow near the top). The fuel still falls at every step up in q, and 100 kPa stays the
-    best, by 1.6 % over 95 kPa and 2.9 % over 90 kPa (coarse: 2.1 and 4.2 %)."""
+@pytest.fixture(scope="module")
+def optima(maps):
+    """Direct optima [kg] at every q on both maps: ``{"refined": {q: kg}, "coarse": ...}``."""
     refined, coarse = maps
     fuel = {}
     for name, ds in (("refined", refined), ("coarse", coarse)):
         surrogate = Surrogate.from_map(ds)
         fuel[name] = {q: optimum(surrogate, q).fuel_used for q in DYNAMIC_PRESSURES}
+    return fuel
+
+
+def test_the_optima_fall_by_up_to_3_4_percent_and_fuel_still_falls_with_q(optima):
+    """The grid envelope's bias on the optimum: -3.36 % at 60 kPa (its half-tank Mach 4.5, 5
+    and 5.5 lines trim half a step higher, where the ascent is slowest), -1.84 % at 50 kPa,
+    -1.43 % at 80 kPa, -0.24 ... -0.98 % at the other q below 95 kPa, +0.01 % at 95 kPa (only
+    Mach 5 rises with half tanks, with a hole at 0.5 m/s^2), +0.49 % at 100 kPa (neither
+    Mach 4.5 nor 5 rises; the refit raises the fuel flow near the top). The fuel still falls
+    at every step up in q, and 100 kPa stays the best, by 1.6 % over 95 kPa and 2.9 % over
+    90 kPa (coarse: 2.1 and 4.2 %)."""
     for q, (quoted_refined, quoted_coarse) in QUOTED.items():
-        assert fuel["refined"][q] == pytest.approx(quoted_refined, abs=0.5)
-        assert fuel["coarse"][q] == pytest.approx(quoted_coarse, abs=0.5)
-        assert abs(fuel["refined"][q] / fuel["coarse"][q] - 1.0) < 0.015
-    by_q = [fuel["refined"][q] for q in DYNAMIC_PRESSURES]
+        assert optima["refined"][q] == pytest.approx(quoted_refined, abs=0.5)
+        assert optima["coarse"][q] == pytest.approx(quoted_coarse, abs=0.5)
+        assert -0.035 < optima["refined"][q] / optima["coarse"][q] - 1.0 < 0.006
+    by_q = [optima["refined"][q] for q in DYNAMIC_PRESSURES]
     assert by_q == sorted(by_q, reverse=True)
+
+
+def test_at_a_constant_acceleration_the_best_q_is_below_100_kpa(maps):
+    """The paper's finding for the ram-scram ascent holds on the refined map at a constant
+    a: at 1 m/s^2 65 kPa is best (4.4 % below 100 kPa; coarse: 70 kPa, 0.26 % below 65),
+    at 2 m/s^2 70 kPa (1.7 % below 100 kPa)."""
+    refined, _ = maps
+    surrogate = Surrogate.from_map(refined)
+    for a, quoted in QUOTED_CONSTANT_A.items():
+        fuel = {q: optimize_ascent(surrogate, 4.5, 7.0, q, 0.5, "constant", nodes=26,
+                                   spacing="mach", acceleration=a).fuel_used
+                for q in DYNAMIC_PRESSURES}
+        for q, value in quoted.items():
+            assert fuel[q] == pytest.approx(value, abs=0.5)
+        best = min(fuel, key=fuel.get)
+        assert best == {1.0: 65e3, 2.0: 70e3}[a]
+        assert fuel[best] < fuel[100e3] * (1 - {1.0: 0.04, 2.0: 0.015}[a])
 
 
 def test_a_cubic_in_a_is_no_substitute_for_the_refined_trims(maps, retrim_errors):
@@ -144,14 +178,14 @@ def test_on_the_refined_lines_free_altitude_dips_only_at_mach_4_5(maps):
     """The coarse map's free path A left 100 kPa at Mach 4.5 and 5.5, where the 95 and 100 kPa
     grid envelopes tie (docs/studies.md). Refined, 100 kPa's half-tank Mach 5.5 line reaches
     6.5 m/s^2 and 95 kPa's does not, and the dip at Mach 5.5 is gone; at Mach 4.5 neither
-    line rises and A still starts at 94.8 kPa, 0.026 % below the 100 kPa optimum (q bounds
-    80-100 kPa, the refined lines' range). B, held at 100 kPa at both ends, burns what the
+    half-tank line rises and A still starts at 94.8 kPa, 0.026 % below the 100 kPa optimum
+    (q bounds 50-100 kPa, the paper's). B, held at 100 kPa at both ends, burns what the
     100 kPa optimum burns to 1e-5."""
     refined, _ = maps
     surrogate = Surrogate.from_map(refined)
     best = optimum(surrogate, 100e3).fuel_used
-    free = {"A": optimum(surrogate, "free", dynamic_pressure_bounds=(80e3, 100e3)),
-            "B": optimum(surrogate, "free", dynamic_pressure_bounds=(80e3, 100e3),
+    free = {"A": optimum(surrogate, "free", dynamic_pressure_bounds=(50e3, 100e3)),
+            "B": optimum(surrogate, "free", dynamic_pressure_bounds=(50e3, 100e3),
                          dynamic_pressure_start=100e3, dynamic_pressure_end=100e3)}
     for path in free.values():
         assert path.fuel_used <= best * (1 + 1e-9)
