@@ -20,7 +20,7 @@ from scipy.optimize import minimize
 from hyperascent.errors import ConvergenceError, InputError
 from hyperascent.trajectory._optimize_problem import Problem
 
-__all__ = ["direct_schedule", "start_schedules"]
+__all__ = ["best_of_starts", "direct_schedule", "start_schedules"]
 
 
 class _Evaluations:
@@ -136,14 +136,43 @@ def direct_schedule(problem: Problem, starts: list[np.ndarray], max_iterations: 
             failure = error
             continue
         results.append((used, bool(found.success), projected, int(found.nit)))
+    return best_of_starts("SLSQP", len(starts), results, failure)
+
+
+def best_of_starts(solver: str, count: int, results: list[tuple], failure
+                   ) -> tuple[np.ndarray, bool, str]:
+    """Pick the least fuel among the projected optima of several starts and describe them.
+
+    Parameters
+    ----------
+    solver : str
+        The solver's name for the message.
+    count : int
+        Number of starts tried.
+    results : list of tuple
+        (fuel [kg], solver success, projected schedule [m/s^2], iterations) per start
+        that gave a schedule.
+    failure : Exception or None
+        The last error of a start that did not.
+
+    Returns
+    -------
+    acceleration, converged, message
+        As :func:`direct_schedule`.
+
+    Raises
+    ------
+    ConvergenceError
+        If no start gave a schedule.
+    """
     if not results:
-        raise ConvergenceError(f"every SLSQP start failed (last: {failure})")
-    results.sort(key=lambda r: r[0])
+        raise ConvergenceError(f"every {solver} start failed (last: {failure})")
+    results = sorted(results, key=lambda r: r[0])
     best = results[0]
     good = [r[0] for r in results if r[1]]
     converged = bool(best[1] or any(used <= best[0] * (1 + 1e-8) for used in good))
     spread = (max(good) - min(good)) if good else float("nan")
-    message = (f"SLSQP from {len(starts)} starts: {len(good)} converged, best "
+    message = (f"{solver} from {count} starts: {len(good)} converged, best "
                f"{best[0]:.10g} kg after {best[3]} iterations; spread of the converged optima "
                f"{spread:.3g} kg")
     return best[2], converged, message

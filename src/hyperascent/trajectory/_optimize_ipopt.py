@@ -30,6 +30,7 @@ from __future__ import annotations
 import numpy as np
 
 from hyperascent.errors import ConvergenceError, InputError
+from hyperascent.trajectory._optimize_direct import best_of_starts
 from hyperascent.trajectory._optimize_problem import Problem
 
 __all__ = ["ipopt_schedule"]
@@ -252,14 +253,4 @@ def ipopt_schedule(problem: Problem, starts: list[np.ndarray], max_iterations: i
             failure = error
             continue
         results.append((used, bool(stats["success"]), projected, int(stats["iter_count"])))
-    if not results:
-        raise ConvergenceError(f"every Ipopt start failed (last: {failure})")
-    results.sort(key=lambda r: r[0])
-    best = results[0]
-    good = [r[0] for r in results if r[1]]
-    converged = bool(best[1] or any(used <= best[0] * (1 + 1e-8) for used in good))
-    spread = (max(good) - min(good)) if good else float("nan")
-    message = (f"Ipopt (CasADi, {hessian} Hessian) from {len(starts)} starts: {len(good)} "
-               f"converged, best {best[0]:.10g} kg after {best[3]} iterations; spread of the "
-               f"converged optima {spread:.3g} kg")
-    return best[2], converged, message
+    return best_of_starts(f"Ipopt (CasADi, {hessian} Hessian)", len(starts), results, failure)
