@@ -172,6 +172,29 @@ def _callback_class(ca):
     return _NodeCallback
 
 
+def _bounds(problem: Problem, functions: _NodeFunctions, scale: float):
+    """Bounds of x = (a, u / scale) and of g = (trapezoid residuals, envelope margins).
+
+    a within [a_min, a box above the envelope] (as the SLSQP path's box), the fuel burnt
+    keeping the fraction inside what the model covers, u_1 = 0; the residuals zero and
+    the margins >= 0.
+    """
+    n = problem.path.size
+    capacity, f_start = problem.capacity, problem.fuel_fraction_start
+    box = [np.nan_to_num(problem.envelope(np.arange(n), f), nan=0.0)
+           for f in problem.fraction_samples]
+    upper = np.minimum(2.0 * np.maximum(np.max(box, axis=0), problem.min_acceleration),
+                       max(functions.acceleration_high, problem.min_acceleration))
+    w_low = np.full(n, max(0.0, (f_start - functions.fraction_high) * capacity / scale))
+    w_high = np.full(n, (f_start - functions.fraction_low) * capacity / scale)
+    w_low[0] = w_high[0] = 0.0
+    lbx = np.concatenate([np.full(n, functions.acceleration_low), w_low])
+    ubx = np.concatenate([upper, w_high])
+    lbg = np.zeros(2 * n - 1)
+    ubg = np.concatenate([np.zeros(n - 1), np.full(n, np.inf)])
+    return lbx, ubx, lbg, ubg
+
+
 def ipopt_schedule(problem: Problem, starts: list[np.ndarray], max_iterations: int = 500,
                    hessian: str = "exact") -> tuple[np.ndarray, bool, str]:
     """Return the best Ipopt optimum over ``starts``, projected onto the envelope.
@@ -225,19 +248,8 @@ def ipopt_schedule(problem: Problem, starts: list[np.ndarray], max_iterations: i
                "ipopt.hessian_approximation": hessian, "ipopt.bound_relax_factor": 0.0}
     solver = ca.nlpsol("ascent", "ipopt", nlp, options)
 
-    box = [np.nan_to_num(problem.envelope(np.arange(n), f), nan=0.0)
-           for f in problem.fraction_samples]
-    upper = np.minimum(2.0 * np.maximum(np.max(box, axis=0), problem.min_acceleration),
-                       max(functions.acceleration_high, problem.min_acceleration))
-    low_f, high_f = functions.fraction_low, functions.fraction_high
-    # fuel burnt keeps the fraction inside what the model covers; u_1 = 0
-    w_low = np.full(n, max(0.0, (f_start - high_f) * capacity / scale))
-    w_high = np.full(n, (f_start - low_f) * capacity / scale)
-    w_low[0] = w_high[0] = 0.0
-    lbx = np.concatenate([np.full(n, functions.acceleration_low), w_low])
-    ubx = np.concatenate([upper, w_high])
-    lbg = np.zeros(2 * n - 1)
-    ubg = np.concatenate([np.zeros(n - 1), np.full(n, np.inf)])
+    lbx, ubx, lbg, ubg = _bounds(problem, functions, scale)
+    w_low, w_high = lbx[n:], ubx[n:]
 
     results, failure = [], None
     for start in starts:
