@@ -99,13 +99,8 @@ def direct_schedule(problem: Problem, starts: list[np.ndarray], max_iterations: 
     n = problem.path.size
     nodes = np.arange(n)
     capacity = problem.capacity
-    box = [np.nan_to_num(problem.envelope(nodes, f), nan=0.0)
-           for f in problem.fraction_samples]
-    # a box above the envelope (not on it, so that one constraint does not appear twice in
-    # SLSQP's subproblem), within the accelerations the model covers
-    upper = np.minimum(2.0 * np.maximum(np.max(box, axis=0), problem.min_acceleration),
-                       max(problem.acceleration_ceiling, problem.min_acceleration))
-    bounds = list(zip(np.full(n, problem.min_acceleration), upper, strict=True))
+    bounds = list(zip(np.full(n, problem.min_acceleration), problem.acceleration_box(),
+                      strict=True))
     cache = _Evaluations(problem)
     scale = max(float(cache.at(starts[0])[0].burnt[-1]), 1e-12) / n
 

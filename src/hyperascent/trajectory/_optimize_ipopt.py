@@ -21,11 +21,13 @@ gradient, and ∂a_max/∂f, ∂²a_max/∂f² by central differences of the env
 callbacks evaluated on all nodes at once (:class:`_NodeCallback`), so any
 :class:`~hyperascent.trajectory.protocol.FuelFlowModel` works.
 
-Every result is projected onto the envelope by the same march as the SLSQP
-path, so the two are compared on the same footing.
+Every result is projected onto the envelope as the SLSQP path's is
+(:meth:`Problem.follow_envelope`), so the two are compared on the same footing.
 """
 
 from __future__ import annotations
+
+import functools
 
 import numpy as np
 
@@ -114,6 +116,7 @@ class _NodeFunctions:
         return [zero, zero, zero, curvature]
 
 
+@functools.cache
 def _callback_class(ca):
     """Return the CasADi callback class (defined once CasADi is imported)."""
 
@@ -175,21 +178,17 @@ def _callback_class(ca):
 def _bounds(problem: Problem, functions: _NodeFunctions, scale: float):
     """Bounds of x = (a, u / scale) and of g = (trapezoid residuals, envelope margins).
 
-    a within [a_min, a box above the envelope] (as the SLSQP path's box), the fuel burnt
+    a within [a_min, :meth:`Problem.acceleration_box`] (as the SLSQP path), the fuel burnt
     keeping the fraction inside what the model covers, u_1 = 0; the residuals zero and
     the margins >= 0.
     """
     n = problem.path.size
     capacity, f_start = problem.capacity, problem.fuel_fraction_start
-    box = [np.nan_to_num(problem.envelope(np.arange(n), f), nan=0.0)
-           for f in problem.fraction_samples]
-    upper = np.minimum(2.0 * np.maximum(np.max(box, axis=0), problem.min_acceleration),
-                       max(functions.acceleration_high, problem.min_acceleration))
     w_low = np.full(n, max(0.0, (f_start - functions.fraction_high) * capacity / scale))
     w_high = np.full(n, (f_start - functions.fraction_low) * capacity / scale)
     w_low[0] = w_high[0] = 0.0
     lbx = np.concatenate([np.full(n, functions.acceleration_low), w_low])
-    ubx = np.concatenate([upper, w_high])
+    ubx = np.concatenate([problem.acceleration_box(), w_high])
     lbg = np.zeros(2 * n - 1)
     ubg = np.concatenate([np.zeros(n - 1), np.full(n, np.inf)])
     return lbx, ubx, lbg, ubg

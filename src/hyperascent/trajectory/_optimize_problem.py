@@ -102,6 +102,18 @@ class Problem:
             return 0.0, 1.0
         return max(0.0, float(covered[0])), min(1.0, float(covered[1]))
 
+    def acceleration_box(self) -> np.ndarray:
+        """Upper bound of a_i for the direct solvers [m/s^2], per node.
+
+        Twice the highest envelope over :attr:`fraction_samples` (above the
+        envelope, not on it, so that one constraint does not appear twice in a
+        solver's subproblem), within the accelerations the model covers.
+        """
+        nodes = np.arange(self.path.size)
+        box = [np.nan_to_num(self.envelope(nodes, f), nan=0.0) for f in self.fraction_samples]
+        return np.minimum(2.0 * np.maximum(np.max(box, axis=0), self.min_acceleration),
+                          max(self.acceleration_ceiling, self.min_acceleration))
+
     def fraction(self, burnt) -> np.ndarray:
         """Fuel on board f = f_1 − u / C [-] after burning ``burnt`` [kg]."""
         return self.fuel_fraction_start - np.asarray(burnt, dtype=float) / self.capacity

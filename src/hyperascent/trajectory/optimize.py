@@ -108,7 +108,7 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
         Solver of ``method="direct"`` at constant q: SciPy's SLSQP on a_1..a_n
         (dense; seconds up to a few hundred nodes) or Ipopt through CasADi on
         a_1..a_n and u_1..u_n (sparse; for large n, docs/models/trajectory.md).
-        A free-altitude path uses SLSQP.
+        ``"ipopt"`` is refused for the other methods and for free altitude.
 
     Returns
     -------
