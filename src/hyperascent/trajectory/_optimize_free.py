@@ -26,7 +26,8 @@ from hyperascent.errors import ConvergenceError
 from hyperascent.trajectory._optimize_path import Path, _density_log_slope
 from hyperascent.trajectory._optimize_problem import Problem
 
-__all__ = ["free_path", "free_schedule"]
+__all__ = ["best_free_start", "finish_free_start", "free_acceleration_box", "free_path",
+           "free_schedule"]
 
 _Q_STEP = 1e-6  # relative step of the central differences in q
 
@@ -182,10 +183,7 @@ def free_schedule(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angl
         jac[:, n:] *= q_ref
         return jac
 
-    tops = [np.nan_to_num(base.model.max_acceleration(mach, f, q), nan=0.0)
-            for f in base.fraction_samples for q in (q_low, q_high)]
-    ceiling = np.minimum(2.0 * np.maximum(np.max(tops, axis=0), base.min_acceleration),
-                         max(base.acceleration_ceiling, base.min_acceleration))
+    ceiling = free_acceleration_box(base, q_low, q_high)
     bounds = list(zip(np.full(n, base.min_acceleration), ceiling, strict=True)) + list(
         zip(q_low / q_ref, q_high / q_ref, strict=True))
     first = np.concatenate([starts[0][0], np.clip(starts[0][1], q_low, q_high) / q_ref])
@@ -200,31 +198,85 @@ def free_schedule(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angl
                              method="SLSQP", bounds=bounds,
                              constraints=[{"type": "ineq", "fun": constraints, "jac": jacobian}],
                              options={"maxiter": max_iterations, "ftol": 1e-12})
-            q = np.clip(found.x[n:] * q_ref, q_low, q_high)
-            problem = Problem(base.model, free_path(mach, q), base.fuel_fraction_start,
-                              base.min_acceleration, base.tolerance)
-            if np.any(np.diff(problem.path.speed) <= 0.0):
-                continue
-            a = problem.march(lambda i, f, x=found.x, pr=problem: float(np.clip(
-                x[i], pr.min_acceleration, pr.checked_envelope(i, f))))
-            used = float(problem.fuel_profile(a).burnt[-1])
-            angle = np.abs(a * np.gradient(problem.path.altitude, problem.path.speed)
-                           / problem.path.speed)
+            finished = finish_free_start(base, found.x[:n], found.x[n:] * q_ref, q_low, q_high,
+                                         sine)
         except (ConvergenceError, ValueError) as error:  # InputError is a ValueError
             failure = error
             continue
-        feasible = bool(np.all(angle <= sine * (1 + 1e-6)))
-        results.append((not feasible, used, bool(found.success), a, q, int(found.nit)))
+        if finished is not None:
+            results.append((*finished, bool(found.success), int(found.nit)))
+    return best_free_start("SLSQP", len(starts), results, failure)
+
+
+def free_acceleration_box(base: Problem, q_low: np.ndarray, q_high: np.ndarray) -> np.ndarray:
+    """Upper bound of a at each node of a free path [m/s^2].
+
+    Twice the highest envelope over the fuel samples and the two q bounds (at
+    least a_min), capped at the model's cover: :meth:`Problem.acceleration_box`
+    with q free.
+    """
+    mach = base.path.mach
+    tops = [np.nan_to_num(base.model.max_acceleration(mach, f, q), nan=0.0)
+            for f in base.fraction_samples for q in (q_low, q_high)]
+    return np.minimum(2.0 * np.maximum(np.max(tops, axis=0), base.min_acceleration),
+                      max(base.acceleration_ceiling, base.min_acceleration))
+
+
+def finish_free_start(base: Problem, acceleration: np.ndarray, dynamic_pressure: np.ndarray,
+                      q_low: np.ndarray, q_high: np.ndarray, sine: float):
+    """Put a solver's free-altitude result on its path and onto the envelope.
+
+    q is clipped to its bounds and a projected onto the envelope along the fuel
+    actually on board (:meth:`Problem.follow_envelope`), so that every solver's
+    result is judged alike.
+
+    Returns
+    -------
+    tuple or None
+        (|γ| bound violated, fuel [kg], a [m/s^2], q [Pa]); None if the speeds do
+        not increase along the path.
+    """
+    q = np.clip(dynamic_pressure, q_low, q_high)
+    problem = Problem(base.model, free_path(base.path.mach, q), base.fuel_fraction_start,
+                      base.min_acceleration, base.tolerance)
+    if np.any(np.diff(problem.path.speed) <= 0.0):
+        return None
+    a = problem.follow_envelope(acceleration, problem.min_acceleration)
+    used = float(problem.fuel_profile(a).burnt[-1])
+    angle = np.abs(a * np.gradient(problem.path.altitude, problem.path.speed)
+                   / problem.path.speed)
+    return not bool(np.all(angle <= sine * (1 + 1e-6))), used, a, q
+
+
+def best_free_start(solver: str, count: int, results: list, failure) -> tuple:
+    """Return the best of the starts' results (feasible first, then least fuel).
+
+    Parameters
+    ----------
+    solver : str
+        The solver's name, for the message.
+    count : int
+        Starts tried [-].
+    results : list of tuple
+        (violated, fuel [kg], a, q, success, iterations) of each start that finished.
+    failure : Exception or None
+        The last start's error, for the message when none finished.
+
+    Returns
+    -------
+    acceleration, dynamic_pressure, converged, message
+        As :func:`free_schedule`.
+    """
     if not results:
-        raise ConvergenceError("no SLSQP start of the free-altitude problem gave a schedule"
+        raise ConvergenceError(f"no {solver} start of the free-altitude problem gave a schedule"
                                f" (last failure: {failure})")
     results.sort(key=lambda r: (r[0], r[1]))
-    infeasible, used, success, a, q, nit = results[0]
-    good = sum(r[2] and not r[0] for r in results)
-    # a start that stopped on "positive directional derivative" at the optimum another start
-    # converged to (within 1e-8 relative) has found it too
-    success = success or any(r[2] and not r[0] and r[1] <= used * (1 + 1e-8) for r in results)
-    message = (f"free altitude, SLSQP from {len(starts)} starts: {good} converged and feasible, "
-               f"best {used:.10g} kg after {nit} iterations"
+    infeasible, used, a, q, success, iterations = results[0]
+    good = sum(r[4] and not r[0] for r in results)
+    # a start that stopped short (SLSQP's "positive directional derivative") at the optimum
+    # another start converged to (within 1e-8 relative) has found it too
+    success = success or any(r[4] and not r[0] and r[1] <= used * (1 + 1e-8) for r in results)
+    message = (f"free altitude, {solver} from {count} starts: {good} converged and feasible, "
+               f"best {used:.10g} kg after {iterations} iterations"
                + ("; |flight_path_angle| bound violated" if infeasible else ""))
     return a, q, success and not infeasible, message

@@ -35,7 +35,8 @@ from hyperascent.errors import ConvergenceError, InputError
 from hyperascent.trajectory._optimize_direct import best_of_starts
 from hyperascent.trajectory._optimize_problem import Problem
 
-__all__ = ["ipopt_schedule"]
+__all__ = ["callback_class", "casadi_module", "central_difference", "ipopt_schedule",
+           "second_partials"]
 
 #: Relative step of the central differences of the second derivatives [-].
 _RELATIVE_STEP = 1e-5
@@ -43,7 +44,7 @@ _RELATIVE_STEP = 1e-5
 _MEMORY = 8
 
 
-def _casadi():
+def casadi_module():
     """Import CasADi or say how to install it."""
     try:
         import casadi
@@ -53,7 +54,7 @@ def _casadi():
     return casadi
 
 
-def _central(function, x: np.ndarray, low: float, high: float) -> list[np.ndarray]:
+def central_difference(function, x: np.ndarray, low: float, high: float) -> list[np.ndarray]:
     """d(function)/dx by a central difference kept within [low, high] (one-sided at a bound).
 
     ``function`` maps x (n,) to a list of arrays (n,); the result is the list of their
@@ -62,6 +63,30 @@ def _central(function, x: np.ndarray, low: float, high: float) -> list[np.ndarra
     step = _RELATIVE_STEP * np.maximum(1.0, np.abs(x))
     up, down = np.minimum(x + step, high), np.maximum(x - step, low)
     return [(u - d) / (up - down) for u, d in zip(function(up), function(down), strict=True)]
+
+
+def second_partials(partials, args: list[np.ndarray], limits: list[tuple[float, float]]
+                    ) -> list[np.ndarray]:
+    """Second partials of node functions: central differences of their first partials.
+
+    Parameters
+    ----------
+    partials : callable
+        ``partials(*args)`` returns the list of first partials (n,) of the outputs.
+    args : list of numpy.ndarray
+        The inputs (n,) at which to differentiate.
+    limits : list of (float, float)
+        The range each input may be moved within (one-sided differences at its ends).
+
+    Returns
+    -------
+    list of numpy.ndarray
+        ∂(partial k)/∂(input j), listed partial by partial, the inputs inner (the order
+        of the outputs of a CasADi Jacobian, ``jac_o0_i0, jac_o0_i1, ...``).
+    """
+    along = [central_difference(lambda x, j=j: partials(*args[:j], x, *args[j + 1:]), args[j],
+                                *limits[j]) for j in range(len(args))]
+    return [along[j][k] for k in range(len(along[0])) for j in range(len(args))]
 
 
 class _NodeFunctions:
@@ -93,11 +118,13 @@ class _NodeFunctions:
 
     def flow_second(self, a, f):
         """[∂²/∂a², ∂²/∂a∂f, ∂²/∂f∂a, ∂²/∂f²] of mdot_f, central differences of the gradient."""
-        along_a = _central(lambda x: self.flow_partials(x, f), a, self.acceleration_low,
-                           self.acceleration_high)
-        along_f = _central(lambda x: self.flow_partials(a, x), self._fraction(f),
-                           self.fraction_low, self.fraction_high)
-        return [along_a[0], along_f[0], along_a[1], along_f[1]]
+        return second_partials(self.flow_partials, [a, self._fraction(f)], self.limits)
+
+    @property
+    def limits(self) -> list[tuple[float, float]]:
+        """The ranges of a [m/s^2] and f [-] the differences stay within."""
+        return [(self.acceleration_low, self.acceleration_high),
+                (self.fraction_low, self.fraction_high)]
 
     def envelope(self, a, f):
         """[a_max] [m/s^2], 0 where nothing trims (so that no a > 0 is feasible there)."""
@@ -110,32 +137,35 @@ class _NodeFunctions:
 
     def envelope_second(self, a, f):
         """[0, 0, 0, ∂²a_max/∂f²] [m/s^2], a central difference of the slope."""
-        curvature = _central(lambda x: self.envelope_partials(a, x)[1:], self._fraction(f),
-                             self.fraction_low, self.fraction_high)[0]
+        curvature = central_difference(lambda x: self.envelope_partials(a, x)[1:],
+                                       self._fraction(f), self.fraction_low,
+                                       self.fraction_high)[0]
         zero = np.zeros_like(curvature)
         return [zero, zero, zero, curvature]
 
 
 @functools.cache
-def _callback_class(ca):
+def callback_class(ca):
     """Return the CasADi callback class (defined once CasADi is imported)."""
 
     class _NodeCallback(ca.Callback):
-        """Vector function of (a, f) evaluated on all nodes at once; diagonal Jacobians.
+        """Vector function of ``inputs`` node vectors (a, f by default) on all nodes at once.
 
-        ``derivative`` is the callback of the partials (outputs listed output by
-        output, a before f); without one the function has no derivatives.
+        Node i's outputs depend on node i's inputs only: the Jacobians are diagonal.
+        ``derivative`` is the callback of the partials (listed output by output, the
+        inputs inner); without one the function has no derivatives.
         """
 
-        def __init__(self, name: str, size: int, function, outputs: int, derivative=None):
+        def __init__(self, name: str, size: int, function, outputs: int, derivative=None,
+                     inputs: int = 2):
             ca.Callback.__init__(self)
             self.size, self.function, self.outputs = size, function, outputs
-            self.derivative = derivative
+            self.derivative, self.inputs = derivative, inputs
             self.memory: dict[bytes, list] = {}  # CasADi asks again for the same point
             self.construct(name, {})
 
         def get_n_in(self):
-            return 2
+            return self.inputs
 
         def get_n_out(self):
             return self.outputs
@@ -147,12 +177,12 @@ def _callback_class(ca):
             return ca.Sparsity.dense(self.size, 1)
 
         def eval(self, arg):
-            a, f = (np.asarray(x, dtype=float).ravel() for x in arg)
-            key = a.tobytes() + f.tobytes()
+            args = [np.asarray(x, dtype=float).ravel() for x in arg]
+            key = b"".join(x.tobytes() for x in args)
             if key not in self.memory:
                 if len(self.memory) >= _MEMORY:
                     self.memory.pop(next(iter(self.memory)))
-                self.memory[key] = [ca.DM(value) for value in self.function(a, f)]
+                self.memory[key] = [ca.DM(value) for value in self.function(*args)]
             return self.memory[key]
 
         def has_jac_sparsity(self, output, input):
@@ -165,12 +195,12 @@ def _callback_class(ca):
             return self.derivative is not None
 
         def get_jacobian(self, name, inames, onames, opts):
-            a, f = ca.MX.sym("a", self.size), ca.MX.sym("f", self.size)
+            args = [ca.MX.sym(f"in{j}", self.size) for j in range(self.inputs)]
             nominal = [ca.MX.sym(f"out{k}", self.size) for k in range(self.outputs)]
-            partials = self.derivative(a, f)
+            partials = self.derivative(*args)
             partials = partials if isinstance(partials, (list, tuple)) else [partials]
             blocks = [ca.diag(p) for p in partials]  # jac_o0_i0, jac_o0_i1, jac_o1_i0, ...
-            return ca.Function(name, [a, f, *nominal], blocks, inames, onames, opts)
+            return ca.Function(name, [*args, *nominal], blocks, inames, onames, opts)
 
     return _NodeCallback
 
@@ -221,8 +251,8 @@ def ipopt_schedule(problem: Problem, starts: list[np.ndarray], max_iterations: i
     """
     if hessian not in ("exact", "limited-memory"):
         raise InputError("hessian", hessian, "'exact' or 'limited-memory'")
-    ca = _casadi()
-    node_callback = _callback_class(ca)
+    ca = casadi_module()
+    node_callback = callback_class(ca)
     n = problem.path.size
     functions = _NodeFunctions(problem)
     flow_second = node_callback("flow_second", n, functions.flow_second, 4)

@@ -29,8 +29,13 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from hyperascent.errors import InputError, require_in_range
+from hyperascent.trajectory._free_dynamic_programming import (
+    free_dynamic_programming_schedule,
+    free_seed,
+)
 from hyperascent.trajectory._optimize_direct import direct_schedule, start_schedules
-from hyperascent.trajectory._optimize_free import free_path, free_schedule
+from hyperascent.trajectory._optimize_free import finish_free_start, free_path, free_schedule
+from hyperascent.trajectory._optimize_free_ipopt import free_ipopt_schedule
 from hyperascent.trajectory._optimize_inputs import checked_count, checked_free, checked_problem
 from hyperascent.trajectory._optimize_ipopt import ipopt_schedule
 from hyperascent.trajectory._optimize_problem import Problem
@@ -46,7 +51,7 @@ __all__ = ["METHODS", "SOLVERS", "optimize_ascent"]
 
 #: The method names :func:`optimize_ascent` accepts.
 METHODS = ("direct", "sequential", "max_acceleration", "constant", "dynamic_programming")
-#: The solvers of ``method="direct"`` at constant q.
+#: The solvers of ``method="direct"``.
 SOLVERS = ("slsqp", "ipopt")
 
 
@@ -59,7 +64,7 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
                     dynamic_pressure_start: float | None = None,
                     dynamic_pressure_end: float | None = None,
                     max_flight_path_angle: float = np.radians(4.0),
-                    solver: str = "slsqp") -> Trajectory:
+                    solver: str = "slsqp", dynamic_pressure_levels: int = 11) -> Trajectory:
     """Acceleration schedule from ``mach_start`` to ``mach_end`` at constant dynamic pressure.
 
     Parameters
@@ -72,9 +77,12 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
     dynamic_pressure : float or "free"
         Dynamic pressure of the whole ascent [Pa], within
         ``model.dynamic_pressure_range``; the altitude follows h(q, M). ``"free"``:
-        a and q both chosen at every node (``method="direct"`` only, nodes
-        evenly spaced in Mach number), within ``dynamic_pressure_bounds`` and
-        |γ| <= ``max_flight_path_angle`` (Eq. 10).
+        a and q both chosen at every node (``method="direct"`` or
+        ``"dynamic_programming"``, nodes evenly spaced in Mach number), within
+        ``dynamic_pressure_bounds`` and |γ| <= ``max_flight_path_angle`` (Eq. 10).
+        The direct method's first start is the grid optimum of
+        :func:`~hyperascent.trajectory._free_dynamic_programming.free_seed`, and
+        it returns that start if every polish burns more.
     fuel_fraction_start : float
         Fuel on board at ``mach_start`` over the tank capacity [-], in (0, 1].
     method : str
@@ -86,8 +94,10 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
         The constant acceleration of ``method="constant"`` [m/s^2], > 0;
         required by that method and refused by the others.
     starts : int
-        Number of SLSQP starts of ``method="direct"`` [-], >= 1: the sequential
-        optimum, the envelope, three scaled envelopes, then random schedules.
+        Number of starts of ``method="direct"`` [-], >= 1: the sequential
+        optimum, the envelope, three scaled envelopes, then random schedules (with
+        free altitude: the sequential optima at the highest, lowest and middle q,
+        then random q profiles, after the grid optimum).
     min_acceleration : float, optional
         Lowest acceleration a schedule may use [m/s^2], > 0 (Eq. 15 needs a > 0);
         default 0.1 m/s^2, or the lowest acceleration the model covers
@@ -98,6 +108,9 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
         Seed of the random starts.
     levels : int
         Acceleration levels of ``method="dynamic_programming"`` [-], >= 2.
+    dynamic_pressure_levels : int
+        Dynamic pressures per node of ``method="dynamic_programming"`` with free
+        altitude [-], >= 2, evenly spaced in ``dynamic_pressure_bounds``.
     dynamic_pressure_bounds : tuple of float
         (lowest, highest) q of a free-altitude path [Pa] (paper: 50–100 kPa).
     dynamic_pressure_start, dynamic_pressure_end : float, optional
@@ -105,10 +118,11 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
     max_flight_path_angle : float
         Largest |γ| of a free-altitude path [rad] (paper: 4°).
     solver : {"slsqp", "ipopt"}
-        Solver of ``method="direct"`` at constant q: SciPy's SLSQP on a_1..a_n
-        (dense; seconds up to a few hundred nodes) or Ipopt through CasADi on
-        a_1..a_n and u_1..u_n (sparse; for large n, docs/models/trajectory.md).
-        ``"ipopt"`` is refused for the other methods and for free altitude.
+        Solver of ``method="direct"``: SciPy's SLSQP on a_1..a_n (and q_1..q_n
+        with free altitude; dense, seconds up to a few hundred nodes at constant
+        q, a few dozen with free altitude) or Ipopt through CasADi on a, u (and
+        q) at every node (sparse; for large n, docs/models/trajectory.md).
+        ``"ipopt"`` is refused for the other methods.
 
     Returns
     -------
@@ -141,22 +155,22 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
                                 fuel_fraction_start, method, nodes, acceleration, starts,
                                 min_acceleration, spacing, seed, levels,
                                 dynamic_pressure_bounds, dynamic_pressure_start,
-                                dynamic_pressure_end, max_flight_path_angle, solver)
+                                dynamic_pressure_end, max_flight_path_angle, solver,
+                                dynamic_pressure_levels)
 
 
 def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fraction_start, method,
                      nodes, acceleration, starts, min_acceleration, spacing, seed, levels,
                      dynamic_pressure_bounds, dynamic_pressure_start, dynamic_pressure_end,
-                     max_flight_path_angle, solver) -> Trajectory:
+                     max_flight_path_angle, solver, dynamic_pressure_levels) -> Trajectory:
     """:func:`optimize_ascent` without the BLAS thread limit (same arguments, in order)."""
     if method not in METHODS:
         raise InputError("method", method, "one of " + ", ".join(repr(m) for m in METHODS))
     if solver not in SOLVERS:
         raise InputError("solver", solver, "one of " + ", ".join(repr(m) for m in SOLVERS))
     free = isinstance(dynamic_pressure, str) and dynamic_pressure == "free"
-    if solver != "slsqp" and (method != "direct" or free):
-        raise InputError("solver", solver, "'slsqp' unless method = 'direct' at a constant "
-                         "dynamic_pressure")
+    if solver != "slsqp" and method != "direct":
+        raise InputError("solver", solver, "'slsqp' unless method = 'direct'")
     if method == "constant":
         if acceleration is None:
             raise InputError("acceleration", None, "a number > 0 m/s^2 for method = 'constant'")
@@ -167,13 +181,23 @@ def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fractio
     count = checked_count("starts", starts, 1)
     levels = checked_count("levels", levels, 2)
     if free:
-        if method != "direct":
-            raise InputError("method", method, "'direct' when dynamic_pressure = 'free'")
+        if method not in ("direct", "dynamic_programming"):
+            raise InputError("method", method, "'direct' or 'dynamic_programming' when "
+                             "dynamic_pressure = 'free'")
         problem, q_low, q_high, angle = checked_free(
             model, mach_start, mach_end, fuel_fraction_start, nodes, min_acceleration,
             dynamic_pressure_bounds, dynamic_pressure_start, dynamic_pressure_end,
             max_flight_path_angle)
-        return _free_ascent(problem, q_low, q_high, angle, count, seed)
+        if method == "dynamic_programming":
+            pressures = checked_count("dynamic_pressure_levels", dynamic_pressure_levels, 2)
+            a, q, message = free_dynamic_programming_schedule(problem, q_low, q_high, angle,
+                                                              levels, pressures)
+            return build_trajectory(Problem(model, free_path(problem.path.mach, q),
+                                            problem.fuel_fraction_start,
+                                            problem.min_acceleration, problem.tolerance),
+                                    a, method=method, converged=True, message=message,
+                                    free_altitude=True)
+        return _free_ascent(problem, q_low, q_high, angle, count, seed, solver)
     problem = checked_problem(model, mach_start, mach_end, dynamic_pressure, fuel_fraction_start,
                               nodes, min_acceleration, spacing)
     if method == "dynamic_programming":
@@ -205,8 +229,8 @@ def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fractio
     return build_trajectory(problem, a, method=method, converged=converged, message=message)
 
 
-def _free_ascent(base: Problem, q_low, q_high, angle: float, count: int, seed: int
-                 ) -> Trajectory:
+def _free_ascent(base: Problem, q_low, q_high, angle: float, count: int, seed: int,
+                 solver: str = "slsqp") -> Trajectory:
     """Free-altitude direct optimisation: starts at constant q, then random q profiles."""
     rng = np.random.default_rng(seed)
     n = base.path.size
@@ -216,12 +240,24 @@ def _free_ascent(base: Problem, q_low, q_high, angle: float, count: int, seed: i
         walk = np.cumsum(rng.normal(0.0, 1.0, n)) / np.sqrt(n)
         share = np.clip(rng.uniform(0.0, 1.0) + 0.3 * walk, 0.0, 1.0)
         profiles.append(np.clip(q_low[1] + share * (q_high[1] - q_low[1]), q_low, q_high))
-    starts = []
+    seed, seed_message = free_seed(base, q_low, q_high, angle)
+    starts = [seed]
     for q in profiles[:count]:
         problem = Problem(base.model, free_path(base.path.mach, q), base.fuel_fraction_start,
                           base.min_acceleration, base.tolerance)
         starts.append((sequential_schedule(problem), q))
-    a, q, converged, message = free_schedule(base, q_low, q_high, angle, starts)
+    optimiser = free_ipopt_schedule if solver == "ipopt" else free_schedule
+    a, q, converged, message = optimiser(base, q_low, q_high, angle, starts)
+    sine = float(np.sin(angle))
+    polished = finish_free_start(base, a, q, q_low, q_high, sine)
+    grid = finish_free_start(base, *seed, q_low, q_high, sine)
+    message = f"{message}; first start: {seed_message}"
+    if grid is not None and not grid[0] and (polished is None
+                                             or grid[1] < polished[1] * (1 - 1e-9)):
+        # a local solver may leave a grid optimum that sits on a kink of the surrogate for a
+        # worse stationary point (Ipopt on the coarse MAX-1B map, docs/models/trajectory.md)
+        a, q, converged = grid[2], grid[3], False
+        message += f"; kept that start, which burns less ({grid[1]:.10g} kg) than its polish"
     problem = Problem(base.model, free_path(base.path.mach, q), base.fuel_fraction_start,
                       base.min_acceleration, base.tolerance)
     return build_trajectory(problem, a, method="direct", converged=converged, message=message,

@@ -174,23 +174,36 @@ def test_a_cubic_in_a_is_no_substitute_for_the_refined_trims(maps, retrim_errors
     assert retrim_errors(coarse, 3)[-1] == pytest.approx(0.0205, abs=0.001)
 
 
-def test_on_the_refined_lines_free_altitude_dips_only_at_mach_4_5(maps):
+@pytest.mark.parametrize("solver", ["slsqp", "ipopt"])
+def test_on_the_refined_lines_free_altitude_dips_only_at_mach_4_6(maps, solver):
     """The coarse map's free path A left 100 kPa at Mach 4.5 and 5.5, where the 95 and 100 kPa
     grid envelopes tie (docs/studies.md). Refined, 100 kPa's half-tank Mach 5.5 line reaches
-    6.5 m/s^2 and 95 kPa's does not, and the dip at Mach 5.5 is gone; at Mach 4.5 neither
-    half-tank line rises and A still starts at 94.8 kPa, 0.026 % below the 100 kPa optimum
-    (q bounds 50-100 kPa, the paper's). B, held at 100 kPa at both ends, burns what the
-    100 kPa optimum burns to 1e-5."""
+    6.5 m/s^2 and 95 kPa's does not, and the dip at Mach 5.5 is gone. Near Mach 4.5 neither
+    half-tank line rises: the grid start (free_seed) finds the basin that flies Mach 4.6 at
+    94.75 kPa, A starting at 94.8 kPa, 0.037 % below the 100 kPa optimum (q bounds 50-100 kPa,
+    the paper's), and B, held at 100 kPa at both ends, 0.011 % below it. Both solvers polish
+    it to the same fuel (1e-4 kg). Without the grid start SLSQP stopped in the next basin up
+    (A 0.026 % below, B equal to the optimum: session 18)."""
     refined, _ = maps
     surrogate = Surrogate.from_map(refined)
     best = optimum(surrogate, 100e3).fuel_used
-    free = {"A": optimum(surrogate, "free", dynamic_pressure_bounds=(50e3, 100e3)),
+    free = {"A": optimum(surrogate, "free", dynamic_pressure_bounds=(50e3, 100e3),
+                         solver=solver),
             "B": optimum(surrogate, "free", dynamic_pressure_bounds=(50e3, 100e3),
-                         dynamic_pressure_start=100e3, dynamic_pressure_end=100e3)}
+                         dynamic_pressure_start=100e3, dynamic_pressure_end=100e3,
+                         solver=solver)}
     for path in free.values():
         assert path.fuel_used <= best * (1 + 1e-9)
+        assert path.converged
         q, mach = np.asarray(path.dynamic_pressure), np.asarray(path.mach)
         assert np.all(mach[q < 100e3 - 1.0] < 4.65)  # no dip left at Mach 5.5
-    assert free["A"].fuel_used / best - 1.0 == pytest.approx(-2.6e-4, abs=0.5e-4)
+        assert q[1] == pytest.approx(94.75e3, abs=0.05e3)
+    assert free["A"].fuel_used == pytest.approx(FREE_REFINED["A"], abs=1e-4)
+    assert free["B"].fuel_used == pytest.approx(FREE_REFINED["B"], abs=1e-4)
+    assert free["A"].fuel_used / best - 1.0 == pytest.approx(-3.7e-4, abs=0.1e-4)
+    assert free["B"].fuel_used / best - 1.0 == pytest.approx(-1.1e-4, abs=0.1e-4)
     assert free["A"].dynamic_pressure[0] == pytest.approx(94.8e3, abs=0.2e3)
-    assert free["B"].fuel_used == pytest.approx(best, rel=1e-5)
+
+
+#: Free paths A and B on the refined map [kg] (26 nodes in Mach, half tanks, 50-100 kPa).
+FREE_REFINED = {"A": 1891.9322, "B": 1892.4174}

@@ -279,6 +279,10 @@ CROSSING = QuadraticModel(mach_slope=0.1, mass_sensitivity=0.3, top=5.0, lighten
                           pressure_slope=0.4, pressure_mach_slope=-0.15)
 
 
+#: Both solvers of the direct method.
+SOLVERS = ("slsqp", "ipopt")
+
+
 def free(model, nodes=9, **kw):
     return optimize_ascent(model, 7.0, 13.0, "free", 1.0, "direct", nodes=nodes, starts=3, **kw)
 
@@ -302,14 +306,15 @@ def test_free_altitude_gradient_is_the_derivative_of_the_fuel():
     assert np.abs(by_q).max() > 1e-3
 
 
-def test_free_altitude_stays_at_the_best_bound_when_q_only_helps():
+@pytest.mark.parametrize("solver", SOLVERS)
+def test_free_altitude_stays_at_the_best_bound_when_q_only_helps(solver):
     """Flow falling with q everywhere, ends at 100 kPa: the constant-q optimum at 100 kPa.
 
     (With open ends the first node may go higher: at fixed Mach a warmer, higher start is a
     faster one, and the speed range of Eq. 14 shrinks.)
     """
     model = dataclasses.replace(HEAVY, pressure_slope=-0.3)
-    traj = free(model, dynamic_pressure_start=100e3, dynamic_pressure_end=100e3)
+    traj = free(model, dynamic_pressure_start=100e3, dynamic_pressure_end=100e3, solver=solver)
     np.testing.assert_allclose(traj.dynamic_pressure, 100e3, rtol=1e-9)
     fixed = optimize_ascent(model, 7.0, 13.0, 100e3, method="direct", nodes=9, starts=2,
                             spacing="mach")
@@ -317,10 +322,11 @@ def test_free_altitude_stays_at_the_best_bound_when_q_only_helps():
     assert traj.converged
 
 
+@pytest.mark.parametrize("solver", SOLVERS)
 @pytest.mark.parametrize("angle_deg", [4.0, 0.5])
-def test_free_altitude_beats_every_constant_q_within_its_constraints(angle_deg):
+def test_free_altitude_beats_every_constant_q_within_its_constraints(angle_deg, solver):
     """High early, low late; q within 50-100 kPa, |gamma| <= the bound (Eq. 10) at every node."""
-    traj = free(CROSSING, max_flight_path_angle=np.radians(angle_deg))
+    traj = free(CROSSING, max_flight_path_angle=np.radians(angle_deg), solver=solver)
     best_constant = min(optimize_ascent(CROSSING, 7.0, 13.0, q, method="direct", nodes=9,
                                         starts=2, spacing="mach").fuel_used
                         for q in (50e3, 75e3, 100e3))
@@ -342,10 +348,12 @@ def assert_consistent_free(traj, model):
     assert np.all(np.diff(traj.speed) > 0.0)
 
 
-def test_free_altitude_with_fixed_ends_costs_more_than_open_ends():
+@pytest.mark.parametrize("solver", SOLVERS)
+def test_free_altitude_with_fixed_ends_costs_more_than_open_ends(solver):
     """Paper trajectory B: q fixed at 100 kPa at both ends; no cheaper than open ends (A)."""
-    open_ends = free(CROSSING)
-    fixed = free(CROSSING, dynamic_pressure_start=100e3, dynamic_pressure_end=100e3)
+    open_ends = free(CROSSING, solver=solver)
+    fixed = free(CROSSING, dynamic_pressure_start=100e3, dynamic_pressure_end=100e3,
+                 solver=solver)
     assert fixed.dynamic_pressure[0] == 100e3 and fixed.dynamic_pressure[-1] == 100e3
     assert fixed.fuel_used > open_ends.fuel_used
     assert fixed.dynamic_pressure[2] < 60e3  # it still climbs to low q early
@@ -366,11 +374,12 @@ def test_a_model_that_refuses_queries_outside_its_cover_is_never_asked_one(metho
     assert traj.acceleration[-1] == pytest.approx(5.5)  # envelope capped at the cover
 
 
-def test_free_altitude_on_a_model_that_refuses_queries_outside_its_cover():
+@pytest.mark.parametrize("solver", SOLVERS)
+def test_free_altitude_on_a_model_that_refuses_queries_outside_its_cover(solver):
     model = CoveredModel(mach_slope=0.1, mass_sensitivity=0.3, top=5.0, lightening=0.5,
                          pressure_slope=0.4, pressure_mach_slope=-0.15,
                          fuel_fraction_range=(0.6, 1.0))
-    traj = free(model, nodes=7)
+    traj = free(model, nodes=7, solver=solver)
     assert traj.converged and traj.dynamic_pressure.min() == pytest.approx(50e3)
 
 
@@ -406,9 +415,11 @@ class _NoLowQModel(QuadraticModel):
         return np.where(q < 70e3, np.nan, top)
 
 
-def test_free_altitude_keeps_to_the_dynamic_pressures_where_the_vehicle_trims():
+@pytest.mark.parametrize("solver", SOLVERS)
+def test_free_altitude_keeps_to_the_dynamic_pressures_where_the_vehicle_trims(solver):
     model = _NoLowQModel(top=3.0, pressure_slope=0.3)  # fuel flow lower at lower q
-    traj = optimize_ascent(model, 7.0, 9.0, "free", 0.5, "direct", nodes=9, starts=3)
+    traj = optimize_ascent(model, 7.0, 9.0, "free", 0.5, "direct", nodes=9, starts=3,
+                           solver=solver)
     assert np.all(traj.dynamic_pressure >= 70e3 * (1 - 1e-9))
     assert np.all(np.isfinite(traj.acceleration))
     # the floor binds somewhere: the fuel flow falls with q, so the path wants to go low

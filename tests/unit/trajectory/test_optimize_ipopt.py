@@ -107,7 +107,8 @@ def test_ipopt_optimum_never_burns_more_than_a_constant_schedule(k, light, a):
 @pytest.mark.parametrize(("kwargs", "match"), [
     ({"solver": "newton"}, "solver"),
     ({"solver": "ipopt", "method": "sequential"}, "solver"),
-    ({"solver": "ipopt", "dynamic_pressure": "free"}, "solver"),
+    ({"solver": "ipopt", "method": "dynamic_programming", "dynamic_pressure": "free"},
+     "solver"),
 ])
 def test_bad_solver_names_the_field(kwargs, match):
     args = {"method": "direct", "dynamic_pressure": Q} | kwargs

@@ -1,0 +1,271 @@
+"""Free altitude with Ipopt through CasADi: a, q and the fuel burnt all variables (paper §IV.D).
+
+The problem of :mod:`~hyperascent.trajectory._optimize_free` in the full-space
+form of :mod:`~hyperascent.trajectory._optimize_ipopt`. At fixed Mach nodes
+M_i the variables are a_i, x_i = q_i / q_ref and w_i = u_i / U; the speed and
+altitude of a node follow from its q alone, V_i = M_i c(h_i), h_i = h(q_i, M_i)
+(:func:`~hyperascent.trajectory._optimize_free.free_path`):
+
+    minimise    w_n
+    subject to  U (w_i − w_i−1) − ½ (V_i − V_i−1)(mdot_i−1 / a_i−1 + mdot_i / a_i) = 0
+                a_max(M_i, f_i, q_i) − a_i >= 0,   f_i = f_1 − U w_i / C
+                V_i sin γ_max ∓ a_i (dh/dV)_i >= 0                 (Eq. 10, |γ| <= γ_max)
+                V_i+1 − V_i >= 1e-6 (V_n − V_1)
+                a_min <= a_i <= a_box,i,   q_low,i <= q_i <= q_high,i,   w_1 = 0
+
+(dh/dV)_i is :func:`numpy.gradient`'s second-order difference of the nodes'
+(V, h), written in CasADi symbols so that its derivatives are exact. The
+model (mdot_f and a_max, functions of node i's a_i, f_i, q_i) and the path
+(V_i, h_i of q_i) enter as callbacks on all nodes at once: first partials
+of mdot_f are the model's exact gradient, those of a_max, V and h central
+differences, and the Hessian blocks (3 × 3 per node for the model, 1 × 1
+for the path) central differences of the first partials. Each start's
+result is finished as SLSQP's (:func:`finish_free_start`), so the two
+solvers are judged alike.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hyperascent.errors import ConvergenceError, InputError
+from hyperascent.trajectory._optimize_free import (
+    best_free_start,
+    finish_free_start,
+    free_acceleration_box,
+    free_path,
+)
+from hyperascent.trajectory._optimize_ipopt import (
+    callback_class,
+    casadi_module,
+    central_difference,
+    second_partials,
+)
+from hyperascent.trajectory._optimize_problem import Problem
+
+__all__ = ["WARM_START", "free_ipopt_schedule", "free_nlp"]
+
+#: Ipopt options that keep each start where it is: the starts are feasible schedules (the
+#: first the grid optimum), and each is to be polished locally. Ipopt's defaults for a
+#: cold start (barrier parameter 0.1, variables pushed 1 % into their box) leave them for
+#: other, often worse, stationary points of this many-optimum problem: on MAX-1B (26 nodes,
+#: 8 starts, no grid start) 1896.5 kg against SLSQP's 1892.1 (docs/models/trajectory.md).
+WARM_START = {"ipopt.bound_push": 1e-9, "ipopt.bound_frac": 1e-9, "ipopt.mu_init": 1e-6}
+
+
+class _FreeNodeFunctions:
+    """The model and the path on fixed Mach nodes as vector functions of (a, f, x = q / q_ref).
+
+    Methods return lists of (n,) arrays; partials are listed output by output,
+    the inputs inner (a, f, x).
+    """
+
+    def __init__(self, base: Problem, q_ref: float, covered: tuple[float, float]):
+        self.model, self.mach, self.q_ref = base.model, base.path.mach, q_ref
+        self.fraction_low, self.fraction_high = base.fraction_bounds
+        ranged = getattr(base.model, "acceleration_range", None)
+        self.acceleration_low = base.min_acceleration if ranged is None \
+            else max(base.min_acceleration, float(ranged[0]))
+        self.acceleration_high = base.acceleration_ceiling
+        self.x_low, self.x_high = covered[0] / q_ref, covered[1] / q_ref
+
+    @property
+    def limits(self) -> list[tuple[float, float]]:
+        """Ranges of a [m/s^2], f [-] and x [-] the differences stay within."""
+        return [(self.acceleration_low, self.acceleration_high),
+                (self.fraction_low, self.fraction_high), (self.x_low, self.x_high)]
+
+    def _fraction(self, f):
+        return np.clip(f, self.fraction_low, self.fraction_high)
+
+    def flow(self, a, f, x):
+        """[mdot_f] [kg/s]."""
+        return [np.asarray(self.model.fuel_mass_flow(self.mach, a, self._fraction(f),
+                                                     x * self.q_ref), dtype=float)]
+
+    def flow_partials(self, a, f, x):
+        """[∂mdot/∂a [kg/m], ∂mdot/∂f [kg/s], ∂mdot/∂x [kg/s]] (the model's exact gradient)."""
+        grad = self.model.fuel_mass_flow_gradient(self.mach, a, self._fraction(f),
+                                                  x * self.q_ref)
+        d_a, d_f, d_q = (np.asarray(grad[k], dtype=float) for k in (1, 2, 3))
+        return [d_a, d_f, d_q * self.q_ref]
+
+    def flow_second(self, a, f, x):
+        """Return the 3 × 3 second partials of mdot_f (central differences of the gradient)."""
+        return second_partials(self.flow_partials, [a, self._fraction(f), x], self.limits)
+
+    def envelope(self, a, f, x):
+        """[a_max] [m/s^2], 0 where nothing trims (so that no a > 0 is feasible there)."""
+        top = self.model.max_acceleration(self.mach, self._fraction(f), x * self.q_ref)
+        return [np.nan_to_num(np.asarray(top, dtype=float), nan=0.0)]
+
+    def envelope_partials(self, a, f, x):
+        """[0, ∂a_max/∂f, ∂a_max/∂x] [m/s^2] (central differences of the envelope)."""
+        (d_f,) = central_difference(lambda v: self.envelope(a, v, x), self._fraction(f),
+                          self.fraction_low, self.fraction_high)
+        (d_x,) = central_difference(lambda v: self.envelope(a, f, v), x, self.x_low, self.x_high)
+        return [np.zeros_like(d_f), d_f, d_x]
+
+    def envelope_second(self, a, f, x):
+        """Return the 3 × 3 second partials of a_max (central differences of its partials)."""
+        return second_partials(self.envelope_partials, [a, self._fraction(f), x], self.limits)
+
+    def path(self, x):
+        """[V [m/s], h [m]] of the nodes at q = x q_ref."""
+        nodes = free_path(self.mach, x * self.q_ref)
+        return [nodes.speed, nodes.altitude]
+
+    def path_partials(self, x):
+        """[dV/dx [m/s], dh/dx [m]] (central differences of the atmosphere)."""
+        return central_difference(self.path, x, self.x_low, self.x_high)
+
+    def path_second(self, x):
+        """[d²V/dx², d²h/dx²] (central differences of the first partials)."""
+        return second_partials(self.path_partials, [x], [(self.x_low, self.x_high)])
+
+
+def _slope(ca, speed, altitude, n: int):
+    """dh/dV at the nodes as :func:`numpy.gradient` (second order inside, first at the ends)."""
+    first = (altitude[1] - altitude[0]) / (speed[1] - speed[0])
+    last = (altitude[n - 1] - altitude[n - 2]) / (speed[n - 1] - speed[n - 2])
+    if n == 2:
+        return ca.vertcat(first, last)
+    back, ahead = speed[1:-1] - speed[:-2], speed[2:] - speed[1:-1]
+    inside = (altitude[2:] * back**2 - altitude[:-2] * ahead**2
+              + altitude[1:-1] * (ahead**2 - back**2)) / (back * ahead * (back + ahead))
+    return ca.vertcat(first, inside, last)
+
+
+def free_ipopt_schedule(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angle: float,
+                        starts: list[tuple[np.ndarray, np.ndarray]], max_iterations: int = 500,
+                        hessian: str = "exact") -> tuple[np.ndarray, np.ndarray, bool, str]:
+    """Best Ipopt optimum of (a, q) over ``starts``; a projected onto the envelope.
+
+    Parameters
+    ----------
+    base : Problem
+        Model, Mach nodes, starting fuel and a_min (its path's q is not used).
+    q_low, q_high : numpy.ndarray
+        Bounds of q at each node [Pa] (equal where an end is fixed).
+    max_angle : float
+        Largest |γ| [rad].
+    starts : list of (numpy.ndarray, numpy.ndarray)
+        Starting (a [m/s^2], q [Pa]) schedules.
+    max_iterations : int
+        Ipopt iterations per start.
+    hessian : {"exact", "limited-memory"}
+        The module docstring's blocks, or Ipopt's L-BFGS approximation.
+
+    Returns
+    -------
+    acceleration, dynamic_pressure : numpy.ndarray
+        The best schedule [m/s^2], [Pa].
+    converged : bool
+        Ipopt's success for it, or for another start within 1e-8 relative of its fuel.
+    message : str
+        What the starts gave.
+    """
+    if hessian not in ("exact", "limited-memory"):
+        raise InputError("hessian", hessian, "'exact' or 'limited-memory'")
+    ca = casadi_module()
+    n = base.path.size
+    first_q = np.clip(starts[0][1], q_low, q_high)
+    scale = max(float(_problem(base, first_q).fuel_profile(starts[0][0]).burnt[-1]), 1e-12)
+    nlp, (lbx, ubx, lbg, ubg), q_ref, _callbacks = free_nlp(base, q_low, q_high, max_angle, scale)
+    options = {"ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False,
+               "ipopt.max_iter": int(max_iterations), "ipopt.tol": 1e-10,
+               "ipopt.hessian_approximation": hessian, "ipopt.bound_relax_factor": 0.0,
+               **WARM_START}
+    solver = ca.nlpsol("free_ascent", "ipopt", nlp, options)
+    a_low, a_high, w_low, w_high = lbx[:n], ubx[:n], lbx[2 * n:], ubx[2 * n:]
+    sine = float(np.sin(max_angle))
+
+    results, failure = [], None
+    for a0, q0 in starts:
+        q0 = np.clip(np.asarray(q0, dtype=float), q_low, q_high)
+        a0 = np.clip(np.asarray(a0, dtype=float), a_low, a_high)
+        try:
+            w0 = np.clip(_problem(base, q0).fuel_profile(a0).burnt / scale, w_low, w_high)
+            found = solver(x0=np.concatenate([a0, q0 / q_ref, w0]), lbx=lbx, ubx=ubx, lbg=lbg,
+                           ubg=ubg)
+            stats = solver.stats()
+            solution = np.asarray(found["x"], dtype=float).ravel()
+            finished = finish_free_start(base, solution[:n], solution[n:2 * n] * q_ref, q_low,
+                                         q_high, sine)
+        except (ConvergenceError, InputError, RuntimeError) as error:
+            failure = error
+            continue
+        if finished is not None:
+            results.append((*finished, bool(stats["success"]), int(stats["iter_count"])))
+    return best_free_start(f"Ipopt (CasADi, {hessian} Hessian)", len(starts), results, failure)
+
+
+def free_nlp(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angle: float,
+             scale: float) -> tuple[dict, tuple, float, list]:
+    """Build the free-altitude NLP of the module docstring in CasADi symbols, with bounds.
+
+    Parameters
+    ----------
+    base, q_low, q_high, max_angle
+        As :func:`free_ipopt_schedule`.
+    scale : float
+        U, the fuel that w = u / U is scaled by [kg].
+
+    Returns
+    -------
+    nlp : dict
+        ``{"x": (a, x, w), "f": w_n, "g": (trapezoid, margin, climb up, climb down, order)}``.
+    bounds : tuple of numpy.ndarray
+        (lbx, ubx, lbg, ubg).
+    q_ref : float
+        The dynamic pressure x is scaled by [Pa].
+    callbacks : list
+        The model's and the path's callbacks: CasADi holds no Python reference to
+        them, so they must outlive every use of ``nlp``.
+    """
+    ca = casadi_module()
+    node_callback = callback_class(ca)
+    n = base.path.size
+    q_ref = float(np.max(q_high))
+    covered = tuple(float(v) for v in base.model.dynamic_pressure_range)
+    functions = _FreeNodeFunctions(base, q_ref, covered)
+    model = {}
+    for name in ("flow", "envelope"):
+        second = node_callback(f"{name}_second", n, getattr(functions, f"{name}_second"), 9,
+                               inputs=3)
+        partials = node_callback(f"{name}_partials", n, getattr(functions, f"{name}_partials"),
+                                 3, second, inputs=3)
+        model[name] = node_callback(name, n, getattr(functions, name), 1, partials, inputs=3)
+    path_second = node_callback("path_second", n, functions.path_second, 2, inputs=1)
+    path_partials = node_callback("path_partials", n, functions.path_partials, 2, path_second,
+                                  inputs=1)
+    path = node_callback("path", n, functions.path, 2, path_partials, inputs=1)
+
+    capacity, f_start = base.capacity, base.fuel_fraction_start
+    a, x, w = (ca.MX.sym(name, n) for name in ("a", "x", "w"))
+    fraction = f_start - scale * w / capacity
+    speed, altitude = path(x)
+    rate = model["flow"](a, fraction, x) / a
+    trapezoid = w[1:] - w[:-1] - 0.5 * (speed[1:] - speed[:-1]) * (rate[:-1] + rate[1:]) / scale
+    margin = model["envelope"](a, fraction, x) - a
+    sine = float(np.sin(max_angle))
+    climb = a * _slope(ca, speed, altitude, n)
+    order = speed[1:] - speed[:-1] - 1e-6 * (speed[n - 1] - speed[0])
+    nlp = {"x": ca.vertcat(a, x, w), "f": w[-1],
+           "g": ca.vertcat(trapezoid, margin, speed * sine - climb, speed * sine + climb, order)}
+
+    w_low = np.full(n, max(0.0, (f_start - functions.fraction_high) * capacity / scale))
+    w_high = np.full(n, (f_start - functions.fraction_low) * capacity / scale)
+    w_low[0] = w_high[0] = 0.0
+    lbx = np.concatenate([np.full(n, functions.acceleration_low), q_low / q_ref, w_low])
+    ubx = np.concatenate([free_acceleration_box(base, q_low, q_high), q_high / q_ref, w_high])
+    lbg = np.zeros(5 * n - 2)
+    ubg = np.concatenate([np.zeros(n - 1), np.full(4 * n - 1, np.inf)])
+    callbacks = [*model.values(), path]  # CasADi keeps no reference: the caller must
+    return nlp, (lbx, ubx, lbg, ubg), q_ref, callbacks
+
+
+def _problem(base: Problem, q: np.ndarray) -> Problem:
+    """Return the base problem on the free path of dynamic pressures ``q`` [Pa]."""
+    return Problem(base.model, free_path(base.path.mach, q), base.fuel_fraction_start,
+                   base.min_acceleration, base.tolerance)
