@@ -81,12 +81,10 @@ def _q_bounds(text: str) -> tuple[float, float]:
 def _checked(args) -> dict:
     """Check every option before any file is read; name the option of a bad one."""
     q = _dynamic_pressure(args.q_kpa)
-    if q == "free" and args.method not in ("all", "direct"):
+    if q == "free" and args.method not in ("all", "direct", "dynamic_programming"):
         raise OptimizeCommandError(f"--method {args.method} with --q-kpa free: free altitude "
-                                   "is optimised by the direct method only")
-    if q == "free" and args.solver != "slsqp":
-        raise OptimizeCommandError(f"--solver {args.solver} with --q-kpa free: free altitude "
-                                   "is optimised with slsqp only")
+                                   "is optimised by the direct method or dynamic_programming "
+                                   "(its grid, with --method all or dynamic_programming)")
     if not (math.isfinite(args.fuel) and 0.0 < args.fuel <= 1.0):
         raise OptimizeCommandError(f"--fuel {args.fuel:g}: a fuel fraction in (0, 1] "
                                    "(fuel on board at the start)")
@@ -158,7 +156,7 @@ def _free_altitude_runs(surrogate, mach_start, mach_end, args, bounds):
             "dynamic_pressure_end": None if args.q_end is None else args.q_end * 1e3}
     best, runs, message = run_free_altitude(surrogate, mach=(mach_start, mach_end),
                                             fuel_fraction_start=args.fuel, nodes=args.nodes,
-                                            bounds=bounds, **ends)
+                                            bounds=bounds, solver=args.solver, **ends)
     if best is None and not runs:
         raise OptimizeCommandError(f"--q-bounds {bounds[0] / 1e3:g}:{bounds[1] / 1e3:g}: "
                                    f"{message}")
@@ -174,6 +172,20 @@ def _free_altitude_runs(surrogate, mach_start, mach_end, args, bounds):
     row = _row(f"free altitude, q in {low / 1e3:g}-{high / 1e3:g} kPa{fixed}", best)
     row["dynamic_pressure_kpa"] = [float(v) / 1e3 for v in best.dynamic_pressure]
     rows.append(row)
+    if args.method in ("all", "dynamic_programming"):
+        from hyperascent.trajectory.optimize import optimize_ascent
+
+        label = f"free altitude grid (dynamic programming), q in {low / 1e3:g}-{high / 1e3:g} kPa"
+        try:
+            grid = optimize_ascent(surrogate, mach_start, mach_end, "free", args.fuel,
+                                   "dynamic_programming", nodes=args.nodes,
+                                   dynamic_pressure_bounds=(low, high), **ends)
+        except HyperAscentError as error:
+            rows.append(_failed_row(label + fixed, args.nodes, str(error)))
+        else:
+            grid_row = _row(label + fixed, grid)
+            grid_row["dynamic_pressure_kpa"] = [float(v) / 1e3 for v in grid.dynamic_pressure]
+            rows.append(grid_row)
     return rows, best
 
 

@@ -27,7 +27,8 @@ FREE_BOUNDS = (50e3, 100e3)
 
 def run_free_altitude(surrogate, *, mach, fuel_fraction_start: float, nodes: int,
                       bounds=FREE_BOUNDS, dynamic_pressure_start: float | None = None,
-                      dynamic_pressure_end: float | None = None, constant: bool = True):
+                      dynamic_pressure_end: float | None = None, constant: bool = True,
+                      solver: str = "slsqp"):
     """Return (free path or None, constant-q direct runs, message) of a study.
 
     Parameters
@@ -47,6 +48,8 @@ def run_free_altitude(surrogate, *, mach, fuel_fraction_start: float, nodes: int
         q fixed at the first / last node [Pa]; None: free.
     constant : bool
         Also run the direct optimum at each map q inside the bounds (default).
+    solver : {"slsqp", "ipopt"}
+        Solver of every direct run (:func:`~hyperascent.trajectory.optimize.optimize_ascent`).
 
     Returns
     -------
@@ -78,7 +81,7 @@ def run_free_altitude(surrogate, *, mach, fuel_fraction_start: float, nodes: int
         try:
             runs.append(MethodRun(**common, trajectory=optimize_ascent(
                 surrogate, start, end, float(q), fuel_fraction_start=fuel_fraction_start,
-                method="direct", nodes=nodes, spacing="mach")))
+                method="direct", nodes=nodes, spacing="mach", solver=solver)))
         except HyperAscentError as error:
             runs.append(MethodRun(**common, error=str(error)))
     try:
@@ -86,7 +89,7 @@ def run_free_altitude(surrogate, *, mach, fuel_fraction_start: float, nodes: int
                                      fuel_fraction_start=fuel_fraction_start, method="direct",
                                      nodes=nodes, dynamic_pressure_bounds=(low, high),
                                      dynamic_pressure_start=dynamic_pressure_start,
-                                     dynamic_pressure_end=dynamic_pressure_end)
+                                     dynamic_pressure_end=dynamic_pressure_end, solver=solver)
     except HyperAscentError as error:
         return None, runs, f"The free-altitude optimiser could not fly this ascent: {error}"
     return trajectory, runs, ""

@@ -59,7 +59,7 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
                     fuel_fraction_start: float = 1.0, method: str = "direct", *,
                     nodes: int = 31, acceleration: float | None = None, starts: int = 8,
                     min_acceleration: float | None = None, spacing: str = "speed", seed: int = 0,
-                    levels: int = 81,
+                    levels: int | None = None,
                     dynamic_pressure_bounds: tuple[float, float] = (50e3, 100e3),
                     dynamic_pressure_start: float | None = None,
                     dynamic_pressure_end: float | None = None,
@@ -106,8 +106,10 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
         Nodes evenly spaced in speed V (the variable of Eq. 14) or in Mach number.
     seed : int
         Seed of the random starts.
-    levels : int
-        Acceleration levels of ``method="dynamic_programming"`` [-], >= 2.
+    levels : int, optional
+        Acceleration levels of ``method="dynamic_programming"`` [-], >= 2; default
+        81 at constant q, 21 with free altitude (whose states are these times
+        ``dynamic_pressure_levels``).
     dynamic_pressure_levels : int
         Dynamic pressures per node of ``method="dynamic_programming"`` with free
         altitude [-], >= 2, evenly spaced in ``dynamic_pressure_bounds``.
@@ -179,7 +181,7 @@ def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fractio
     elif acceleration is not None:
         raise InputError("acceleration", acceleration, "None unless method = 'constant'")
     count = checked_count("starts", starts, 1)
-    levels = checked_count("levels", levels, 2)
+    levels = checked_count("levels", (21 if free else 81) if levels is None else levels, 2)
     if free:
         if method not in ("direct", "dynamic_programming"):
             raise InputError("method", method, "'direct' or 'dynamic_programming' when "
@@ -252,7 +254,7 @@ def _free_ascent(base: Problem, q_low, q_high, angle: float, count: int, seed: i
     polished = finish_free_start(base, a, q, q_low, q_high, sine)
     grid = finish_free_start(base, *seed, q_low, q_high, sine)
     message = f"{message}; first start: {seed_message}"
-    if grid is not None and not grid[0] and (polished is None
+    if grid is not None and not grid[0] and (polished is None or polished[0]
                                              or grid[1] < polished[1] * (1 - 1e-9)):
         # a local solver may leave a grid optimum that sits on a kink of the surrogate for a
         # worse stationary point (Ipopt on the coarse MAX-1B map, docs/models/trajectory.md)

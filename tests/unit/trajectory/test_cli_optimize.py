@@ -126,13 +126,27 @@ def test_free_altitude_is_no_worse_than_any_constant_q(multi_q_map_file, capsys)
     rows = payload["results"]
     assert [row["method"] for row in rows] == [
         "direct at q = 50 kPa", "direct at q = 75 kPa", "direct at q = 100 kPa",
-        "free altitude, q in 50-100 kPa"]
-    free = rows[-1]
+        "free altitude, q in 50-100 kPa",
+        "free altitude grid (dynamic programming), q in 50-100 kPa"]
+    free = rows[-2]
     assert free["converged"]
     assert all(50.0 - 1e-9 <= q <= 100.0 + 1e-9 for q in free["dynamic_pressure_kpa"])
     # a constant-q path is one of the free-altitude paths (its climb stays within 4 deg
     # here), so the free optimum is no worse
     assert all(free["fuel_used_kg"] <= row["fuel_used_kg"] * (1 + 1e-6) for row in rows[:-1])
+
+
+def test_free_altitude_grid_row_and_ipopt_polish(multi_q_map_file, capsys):
+    """--method all adds the dynamic-programming grid; both solvers polish it to one fuel,
+    no more than the grid's (its schedule is feasible for the direct method)."""
+    rows = {solver: run_json(capsys, "--map", str(multi_q_map_file), "--q-kpa", "free",
+                             "--nodes", "9", "--fuel", "0.5", "--solver", solver)["results"]
+            for solver in ("slsqp", "ipopt")}
+    grid, free = rows["slsqp"][-1], rows["slsqp"][-2]
+    assert grid["method"].startswith("free altitude grid (dynamic programming)")
+    assert free["method"].startswith("free altitude, q in")
+    assert free["fuel_used_kg"] <= grid["fuel_used_kg"] * (1 + 1e-9)
+    assert rows["ipopt"][-2]["fuel_used_kg"] == pytest.approx(free["fuel_used_kg"], rel=1e-6)
 
 
 def test_free_altitude_human_output_lists_q_at_the_nodes(multi_q_map_file, capsys):
@@ -149,7 +163,6 @@ def test_free_altitude_human_output_lists_q_at_the_nodes(multi_q_map_file, capsy
     (["--q-kpa", "-5"], ["--q-kpa -5", "> 0 kPa"]),
     (["--q-kpa", "free", "--q-bounds", "100:50"], ["--q-bounds 100:50", "LOW < HIGH"]),
     (["--q-kpa", "free", "--method", "sequential"], ["--method sequential", "direct"]),
-    (["--q-kpa", "free", "--solver", "ipopt"], ["--solver ipopt", "slsqp"]),
     (["--q-kpa", "free", "--convergence", "6,11"], ["--convergence 6,11", "constant q"]),
 ])
 def test_bad_free_altitude_options_are_named(args, words, capsys, tmp_path):
@@ -168,9 +181,10 @@ def test_bounds_outside_the_map_are_refused(multi_q_map_file, capsys):
 
 def test_fixed_ends_cost_no_less_than_free_ends(multi_q_map_file, capsys):
     free = run_json(capsys, "--map", str(multi_q_map_file), "--q-kpa", "free", "--nodes", "9",
-                    "--fuel", "0.5")["results"][-1]
+                    "--fuel", "0.5", "--method", "direct")["results"][-1]
     fixed = run_json(capsys, "--map", str(multi_q_map_file), "--q-kpa", "free", "--nodes", "9",
-                     "--fuel", "0.5", "--q-start", "100", "--q-end", "100")["results"][-1]
+                     "--fuel", "0.5", "--q-start", "100", "--q-end", "100",
+                     "--method", "direct")["results"][-1]
     assert fixed["method"].endswith("start 100 kPa, end 100 kPa")
     assert fixed["dynamic_pressure_kpa"][0] == pytest.approx(100.0)
     assert fixed["dynamic_pressure_kpa"][-1] == pytest.approx(100.0)
