@@ -147,6 +147,23 @@ def run_trajectory_benchmarks(repeats: int = 3, nodes: int = 50) -> list[dict]:
         results.append({"name": f"optimize_ascent direct ({solver}): Mach 7 -> 13, n = {count}",
                          **timing, "per_second": 1.0 / timing["median"],
                          "fuel_used": float(trajectories[count, solver].fuel_used)})
+    # free altitude (paper §IV.D) on a three-q map: the grid over (q, a) alone, then each
+    # solver started from it (one repeat: seconds each)
+    multi_q = Surrogate.from_map(closed_form_map(
+        mach=np.linspace(7.0, 13.0, 13), acceleration=np.arange(0.0, 7.0),
+        fuel_fraction=np.linspace(0.0, 1.0, 11), dynamic_pressure=(50e3, 75e3, 100e3)))
+    for method, solver in (("dynamic_programming", "slsqp"), ("direct", "slsqp"),
+                           ("direct", "ipopt")):
+        if solver not in solvers:
+            continue
+        def solve(method=method, solver=solver):
+            trajectories["free", method, solver] = optimize_ascent(
+                multi_q, 7.0, 13.0, "free", method=method, nodes=26, solver=solver)
+        timing = time_call(solve, repeats=1, warmup=0)
+        label = "grid over (q, a)" if method == "dynamic_programming" else f"direct ({solver})"
+        results.append({"name": f"optimize_ascent free altitude, {label}: Mach 7 -> 13, n = 26",
+                         **timing, "per_second": 1.0 / timing["median"],
+                         "fuel_used": float(trajectories["free", method, solver].fuel_used)})
     best = trajectories["direct"]
     sim = time_call(lambda: simulate(TankOnly(), best, trim_function=closed_form_trim),
                     repeats=repeats)

@@ -27,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 
 from hyperascent.errors import ConvergenceError
-from hyperascent.trajectory._optimize_free import free_acceleration_box, free_path
+from hyperascent.trajectory._optimize_free import free_path
 from hyperascent.trajectory._optimize_problem import Problem
 
 __all__ = ["SEED_GRID", "free_dynamic_programming_schedule", "free_seed"]
@@ -106,11 +106,15 @@ def free_dynamic_programming_schedule(base: Problem, q_low: np.ndarray, q_high: 
     """
     n, mach = base.path.size, base.path.mach
     sine = float(np.sin(max_angle))
-    top = float(np.max(free_acceleration_box(base, q_low, q_high))) / 2.0
+    pressures = [np.unique(np.linspace(q_low[i], q_high[i], pressure_levels)) for i in range(n)]
+    # the highest envelope any state can meet: every node's q levels, the fuel samples
+    q_all = np.concatenate(pressures)
+    m_all = np.concatenate([np.full(p.size, mach[i]) for i, p in enumerate(pressures)])
+    tops = [np.asarray(base.model.max_acceleration(m_all, np.full(q_all.size, f), q_all),
+                       dtype=float) for f in base.fraction_samples]
+    top = float(np.nanmax(tops)) if np.any(np.isfinite(tops)) else base.min_acceleration
     grid = np.linspace(base.min_acceleration, max(top, base.min_acceleration), levels)
-    layers = [_Layer(float(mach[i]), np.unique(np.linspace(q_low[i], q_high[i],
-                                                           pressure_levels)), grid)
-              for i in range(n)]
+    layers = [_Layer(float(mach[i]), pressures[i], grid) for i in range(n)]
 
     first = layers[0]
     f0 = np.full(first.q.size, base.fuel_fraction_start)

@@ -96,8 +96,8 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
     starts : int
         Number of starts of ``method="direct"`` [-], >= 1: the sequential
         optimum, the envelope, three scaled envelopes, then random schedules (with
-        free altitude: the sequential optima at the highest, lowest and middle q,
-        then random q profiles, after the grid optimum).
+        free altitude: the grid optimum, the sequential optima at the highest,
+        lowest and middle q, then random q profiles).
     min_acceleration : float, optional
         Lowest acceleration a schedule may use [m/s^2], > 0 (Eq. 15 needs a > 0);
         default 0.1 m/s^2, or the lowest acceleration the model covers
@@ -233,7 +233,11 @@ def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fractio
 
 def _free_ascent(base: Problem, q_low, q_high, angle: float, count: int, seed: int,
                  solver: str = "slsqp") -> Trajectory:
-    """Free-altitude direct optimisation: starts at constant q, then random q profiles."""
+    """Run the free-altitude direct optimisation from ``count`` starts.
+
+    The starts: the grid optimum, the sequential optima at constant q, then random
+    q profiles.
+    """
     rng = np.random.default_rng(seed)
     n = base.path.size
     levels = [q_high[1], q_low[1], 0.5 * (q_low[1] + q_high[1])]
@@ -242,9 +246,9 @@ def _free_ascent(base: Problem, q_low, q_high, angle: float, count: int, seed: i
         walk = np.cumsum(rng.normal(0.0, 1.0, n)) / np.sqrt(n)
         share = np.clip(rng.uniform(0.0, 1.0) + 0.3 * walk, 0.0, 1.0)
         profiles.append(np.clip(q_low[1] + share * (q_high[1] - q_low[1]), q_low, q_high))
-    seed, seed_message = free_seed(base, q_low, q_high, angle)
-    starts = [seed]
-    for q in profiles[:count]:
+    grid_start, grid_message = free_seed(base, q_low, q_high, angle)
+    starts = [grid_start]
+    for q in profiles[:count - 1]:
         problem = Problem(base.model, free_path(base.path.mach, q), base.fuel_fraction_start,
                           base.min_acceleration, base.tolerance)
         starts.append((sequential_schedule(problem), q))
@@ -252,8 +256,8 @@ def _free_ascent(base: Problem, q_low, q_high, angle: float, count: int, seed: i
     a, q, converged, message = optimiser(base, q_low, q_high, angle, starts)
     sine = float(np.sin(angle))
     polished = finish_free_start(base, a, q, q_low, q_high, sine)
-    grid = finish_free_start(base, *seed, q_low, q_high, sine)
-    message = f"{message}; first start: {seed_message}"
+    grid = finish_free_start(base, *grid_start, q_low, q_high, sine)
+    message = f"{message}; first start: {grid_message}"
     if grid is not None and not grid[0] and (polished is None or polished[0]
                                              or grid[1] < polished[1] * (1 - 1e-9)):
         # a local solver may leave a grid optimum that sits on a kink of the surrogate for a
