@@ -7,7 +7,7 @@ import dataclasses
 
 import numpy as np
 import pytest
-from _models import QuadraticModel
+from _models import CoveredModel, QuadraticModel
 
 from hyperascent.errors import InputError
 from hyperascent.trajectory import optimize as optimize_module
@@ -68,6 +68,17 @@ def test_with_both_ends_fixed_where_q_only_helps_the_grid_is_the_constant_q_one(
                             levels=21, spacing="mach")
     assert traj.fuel_used == pytest.approx(fixed.fuel_used, rel=1e-9)
     np.testing.assert_allclose(traj.acceleration, fixed.acceleration, rtol=1e-9)
+
+
+def test_the_grid_reaches_an_interior_optimum_below_a_capped_envelope():
+    """Mass-independent flow with a* = sqrt(c0 / c2) = 4 m/s^2 inside the envelope (4.5), which
+    a cover of 0-5 m/s^2 caps as a surrogate's would: the grid's levels reach the envelope,
+    so it holds a* to within a level spacing and its fuel to second order."""
+    model = CoveredModel(top=4.5, acceleration_range=(0.0, 5.0))
+    traj = grid(model, levels=41)
+    spacing = (4.5 - 0.1) / 40
+    assert np.all(np.abs(traj.acceleration - 4.0) <= spacing)
+    assert traj.fuel_used == pytest.approx(direct(model).fuel_used, rel=1e-3)
 
 
 def test_the_direct_method_keeps_its_grid_start_when_every_polish_burns_more(monkeypatch):
