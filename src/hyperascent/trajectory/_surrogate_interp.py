@@ -104,7 +104,8 @@ def _node_slopes(h: np.ndarray, delta: np.ndarray) -> np.ndarray:
     return d
 
 
-def monotone_hermite(x: np.ndarray, y: np.ndarray, xq: np.ndarray) -> np.ndarray:
+def monotone_hermite(x: np.ndarray, y: np.ndarray, xq: np.ndarray,
+                     rows: np.ndarray | None = None) -> np.ndarray:
     """Shape-preserving C1 piecewise cubic through (x_j, y_j), at xq.
 
     Parameters
@@ -112,11 +113,14 @@ def monotone_hermite(x: np.ndarray, y: np.ndarray, xq: np.ndarray) -> np.ndarray
     x : numpy.ndarray
         Nodes, shape (n,), strictly increasing.
     y : numpy.ndarray
-        Node values, shape (N, ..., n), one set per query, or (1, ..., n),
-        shared by all queries (its node slopes are then computed once); NaN
-        where undefined.
+        Node values, shape (R, ..., n), NaN where undefined: one set per query
+        (R = N), one shared by all queries (R = 1), or the sets ``rows`` picks
+        from. Node slopes are computed once per set.
     xq : numpy.ndarray
         Queries, shape (N,), inside [x_1, x_n].
+    rows : numpy.ndarray, optional
+        Shape (N,): the set of ``y`` each query uses (default: its own, or the
+        one shared set).
 
     Returns
     -------
@@ -128,21 +132,25 @@ def monotone_hermite(x: np.ndarray, y: np.ndarray, xq: np.ndarray) -> np.ndarray
         interval with a NaN end.
     """
     n = x.size
+    middle = y.shape[1:-1]
+    if rows is None:
+        rows = np.zeros(xq.size, dtype=int) if y.shape[0] == 1 else np.arange(xq.size)
     if n == 1:
-        return np.array(np.broadcast_to(y[..., 0], (xq.size, *y.shape[1:-1])), dtype=float)
+        return np.array(y[rows, ..., 0], dtype=float)
     h = np.diff(x)
     delta = np.diff(y, axis=-1) / h
     d = _node_slopes(h, delta)
     i = np.clip(np.searchsorted(x, xq, side="right") - 1, 0, n - 2)
-    index = i.reshape((-1,) + (1,) * (y.ndim - 1))
+    flat_y, flat_d = y.reshape(y.shape[0], -1, n), d.reshape(y.shape[0], -1, n)
+    row, column = rows[:, None], np.arange(flat_y.shape[1])[None, :]
 
     def at(a, j):
-        return np.take_along_axis(a, j, axis=-1)[..., 0]
+        return a[row, column, j[:, None]].reshape((xq.size, *middle))
 
-    y0, y1 = at(y, index), at(y, index + 1)  # a shared (1, ..., n) y broadcasts here
-    d0, d1 = at(d, index), at(d, index + 1)
-    width = h[i].reshape(index.shape[:-1])
-    t = ((xq - x[i]) / h[i]).reshape(index.shape[:-1])
+    y0, y1 = at(flat_y, i), at(flat_y, i + 1)
+    d0, d1 = at(flat_d, i), at(flat_d, i + 1)
+    width = h[i].reshape((-1,) + (1,) * len(middle))
+    t = ((xq - x[i]) / h[i]).reshape(width.shape)
     value = (y0 * (1.0 + 2.0 * t) * (1.0 - t) ** 2 + width * d0 * t * (1.0 - t) ** 2
              + y1 * t * t * (3.0 - 2.0 * t) + width * d1 * t * t * (t - 1.0))
     value = np.where(t == 0.0, y0, value)
@@ -170,6 +178,8 @@ def envelope_at(table: np.ndarray, axes: tuple, q: np.ndarray, f: np.ndarray,
     numpy.ndarray
         The interpolated envelope [m/s^2], one value per query.
     """
-    along_q = monotone_hermite(axes[0], np.moveaxis(table, 0, -1)[None], q)  # (N, nf, nM)
-    along_f = monotone_hermite(axes[1], np.moveaxis(along_q, 1, -1), f)  # (N, nM)
+    # along q once per distinct q (queries often share one: a constant-q path, a grid level)
+    levels, rows = np.unique(q, return_inverse=True)
+    along_q = monotone_hermite(axes[0], np.moveaxis(table, 0, -1)[None], levels)  # (U, nf, nM)
+    along_f = monotone_hermite(axes[1], np.moveaxis(along_q, 1, -1), f, rows.ravel())  # (N, nM)
     return monotone_hermite(axes[2], along_f, M)
