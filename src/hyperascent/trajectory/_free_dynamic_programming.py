@@ -79,12 +79,9 @@ def free_dynamic_programming_schedule(base: Problem, q_low: np.ndarray, q_high: 
 
     Parameters
     ----------
-    base : Problem
-        Model, Mach nodes, starting fuel and a_min (its path's q is not used).
-    q_low, q_high : numpy.ndarray
-        Bounds of q at each node [Pa] (equal where an end is fixed).
-    max_angle : float
-        Largest |γ| [rad].
+    base, q_low, q_high, max_angle
+        As :func:`~hyperascent.trajectory._optimize_free.free_schedule` (model and
+        Mach nodes; q bounds per node [Pa]; largest |γ| [rad]).
     levels : int
         Acceleration levels K [-], >= 2, from a_min to the highest envelope on the
         path, plus the envelope itself.

@@ -143,12 +143,9 @@ def free_ipopt_schedule(base: Problem, q_low: np.ndarray, q_high: np.ndarray, ma
 
     Parameters
     ----------
-    base : Problem
-        Model, Mach nodes, starting fuel and a_min (its path's q is not used).
-    q_low, q_high : numpy.ndarray
-        Bounds of q at each node [Pa] (equal where an end is fixed).
-    max_angle : float
-        Largest |γ| [rad].
+    base, q_low, q_high, max_angle
+        As :func:`~hyperascent.trajectory._optimize_free.free_schedule` (model and
+        Mach nodes; q bounds per node [Pa]; largest |γ| [rad]).
     starts : list of (numpy.ndarray, numpy.ndarray)
         Starting (a [m/s^2], q [Pa]) schedules.
     max_iterations : int
@@ -158,12 +155,9 @@ def free_ipopt_schedule(base: Problem, q_low: np.ndarray, q_high: np.ndarray, ma
 
     Returns
     -------
-    acceleration, dynamic_pressure : numpy.ndarray
-        The best schedule [m/s^2], [Pa].
-    converged : bool
-        Ipopt's success for it, or for another start within 1e-8 relative of its fuel.
-    message : str
-        What the starts gave.
+    tuple
+        As :func:`~hyperascent.trajectory._optimize_free.free_schedule`, with Ipopt's
+        success in place of SLSQP's.
     """
     if hessian not in ("exact", "limited-memory"):
         raise InputError("hessian", hessian, "'exact' or 'limited-memory'")
