@@ -97,16 +97,13 @@ def _checked(args) -> dict:
             raise OptimizeCommandError(f"{option} {value:g}: a dynamic pressure > 0 kPa")
     return {"mach": _mach_range(args.mach), "accelerations": _float_list("--accel", args.accel),
             "q": q, "q_bounds": _q_bounds(args.q_bounds),
-            "convergence": _node_counts(args.convergence, q)}
+            "convergence": _node_counts(args.convergence)}
 
 
-def _node_counts(text, q) -> tuple[int, ...] | None:
-    """``--convergence N1,N2,...``: two or more increasing node counts >= 2, constant q."""
+def _node_counts(text) -> tuple[int, ...] | None:
+    """``--convergence N1,N2,...``: two or more increasing node counts >= 2."""
     if text is None:
         return None
-    if q == "free":
-        raise OptimizeCommandError(f"--convergence {text}: at a constant q only (not with "
-                                   "--q-kpa free)")
     try:
         counts = tuple(int(part) for part in text.split(","))
     except ValueError:
@@ -207,7 +204,8 @@ def _command_optimize(args: argparse.Namespace) -> None:
     node_study = None
     if checked["convergence"] is not None:
         node_study = _node_study(surrogate, mach_start, mach_end, q, args, methods[0],
-                                 checked["convergence"], checked["accelerations"])
+                                 checked["convergence"], checked["accelerations"],
+                                 checked["q_bounds"])
     _write_and_print(args, surrogate, mach_start, mach_end, q, rows, best, methods, node_study)
 
 
@@ -236,13 +234,23 @@ def _constant_q_runs(surrogate, mach_start, mach_end, q, args, methods, accelera
     return rows, best
 
 
-def _node_study(surrogate, mach_start, mach_end, q, args, method, counts, accelerations):
-    """Run the first method at each node count (node_convergence); return a JSON-ready dict."""
+def _node_study(surrogate, mach_start, mach_end, q, args, method, counts, accelerations,
+                bounds=(50e3, 100e3)):
+    """Run the first method at each node count (node_convergence); return a JSON-ready dict.
+
+    With free altitude the path of each count is :func:`_free_altitude_runs`' free one
+    (the same q bounds and fixed ends).
+    """
     from hyperascent.trajectory.convergence import node_convergence
 
     extra = {"acceleration": accelerations[0]} if method == "constant" else {}
     if method == "direct":
         extra["solver"] = args.solver
+    if q == "free":
+        q_low, q_high = surrogate.dynamic_pressure_range
+        extra["dynamic_pressure_bounds"] = (max(bounds[0], q_low), min(bounds[1], q_high))
+        extra["dynamic_pressure_start"] = None if args.q_start is None else args.q_start * 1e3
+        extra["dynamic_pressure_end"] = None if args.q_end is None else args.q_end * 1e3
     study = node_convergence(surrogate, mach_start, mach_end, q, args.fuel, method,
                              nodes=counts, **extra)
     return {"method": method, "nodes": [int(n) for n in study.nodes],

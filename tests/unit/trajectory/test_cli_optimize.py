@@ -149,6 +149,20 @@ def test_free_altitude_grid_row_and_ipopt_polish(multi_q_map_file, capsys):
     assert rows["ipopt"][-2]["fuel_used_kg"] == pytest.approx(free["fuel_used_kg"], rel=1e-6)
 
 
+def test_free_altitude_node_convergence_is_reported(multi_q_map_file, capsys):
+    """--convergence with --q-kpa free: the free path at each count, its first count's fuel the
+    free row's when the counts start at --nodes (same bounds, ends and solver)."""
+    payload = run_json(capsys, "--map", str(multi_q_map_file), "--q-kpa", "free", "--nodes", "5",
+                       "--fuel", "0.5", "--method", "direct", "--convergence", "5,9,17",
+                       "--q-start", "100")
+    study = payload["node_convergence"]
+    assert study["nodes"] == [5, 9, 17]
+    assert study["fuel_used_kg"][0] == pytest.approx(payload["results"][-1]["fuel_used_kg"],
+                                                     rel=1e-12)
+    changes = [abs(v) for v in study["change_kg"][1:]]
+    assert changes[1] < changes[0]  # converging
+
+
 def test_free_altitude_human_output_lists_q_at_the_nodes(multi_q_map_file, capsys):
     assert cli.main(["optimize", "--map", str(multi_q_map_file), "--q-kpa", "free",
                      "--q-bounds", "60:100", "--nodes", "5", "--fuel", "0.5"]) == 0
@@ -163,7 +177,6 @@ def test_free_altitude_human_output_lists_q_at_the_nodes(multi_q_map_file, capsy
     (["--q-kpa", "-5"], ["--q-kpa -5", "> 0 kPa"]),
     (["--q-kpa", "free", "--q-bounds", "100:50"], ["--q-bounds 100:50", "LOW < HIGH"]),
     (["--q-kpa", "free", "--method", "sequential"], ["--method sequential", "direct"]),
-    (["--q-kpa", "free", "--convergence", "6,11"], ["--convergence 6,11", "constant q"]),
 ])
 def test_bad_free_altitude_options_are_named(args, words, capsys, tmp_path):
     status = cli.main(["optimize", "--map", str(tmp_path / "none.nc"), *args])
