@@ -146,7 +146,10 @@ def free_dynamic_programming_schedule(base: Problem, q_low: np.ndarray, q_high: 
                 envelope=kind)
             top_m = np.asarray(base.model.max_acceleration(target.mach, fraction, q),
                                dtype=float)
-            feasible = covered & (a_m >= base.min_acceleration) & (a_m <= top_m) & (
+            # on the envelope a_m is its value at the fuel of the last sweep, within the
+            # trapezoid's tolerance of top_m: compare top_m with a_min, not with a_m
+            below_top = (top_m >= base.min_acceleration) if kind else (a_m <= top_m)
+            feasible = covered & (a_m >= base.min_acceleration) & below_top & (
                 np.abs(a_m * slope[m]) <= target.speed[pair_tgt[m]] * sine)
             u[m] = np.where(feasible, u_m, np.inf)
             a_pair[m] = a_m
