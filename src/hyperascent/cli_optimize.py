@@ -90,6 +90,8 @@ def _checked(args) -> dict:
                                    "(fuel on board at the start)")
     if args.nodes < 2:
         raise OptimizeCommandError(f"--nodes {args.nodes}: at least 2 nodes")
+    if args.starts < 1:
+        raise OptimizeCommandError(f"--starts {args.starts}: at least 1 start")
     for option, value in (("--q-start", args.q_start), ("--q-end", args.q_end)):
         if value is not None and q != "free":
             raise OptimizeCommandError(f"{option} {value:g}: only with --q-kpa free")
@@ -153,7 +155,8 @@ def _free_altitude_runs(surrogate, mach_start, mach_end, args, bounds):
             "dynamic_pressure_end": None if args.q_end is None else args.q_end * 1e3}
     best, runs, message = run_free_altitude(surrogate, mach=(mach_start, mach_end),
                                             fuel_fraction_start=args.fuel, nodes=args.nodes,
-                                            bounds=bounds, solver=args.solver, **ends)
+                                            bounds=bounds, solver=args.solver,
+                                            starts=args.starts, **ends)
     if best is None and not runs:
         raise OptimizeCommandError(f"--q-bounds {bounds[0] / 1e3:g}:{bounds[1] / 1e3:g}: "
                                    f"{message}")
@@ -221,7 +224,7 @@ def _constant_q_runs(surrogate, mach_start, mach_end, q, args, methods, accelera
                 trajectory = optimize_ascent(surrogate, mach_start, mach_end, q,
                                              fuel_fraction_start=args.fuel, method=method,
                                              nodes=args.nodes, **extra,
-                                             **({"solver": args.solver}
+                                             **({"solver": args.solver, "starts": args.starts}
                                                 if method == "direct" else {}))
             except HyperAscentError as error:  # this schedule cannot be flown: say why
                 if len(methods) == 1 and len(runs) == 1:
@@ -245,7 +248,7 @@ def _node_study(surrogate, mach_start, mach_end, q, args, method, counts, accele
 
     extra = {"acceleration": accelerations[0]} if method == "constant" else {}
     if method == "direct":
-        extra["solver"] = args.solver
+        extra["solver"], extra["starts"] = args.solver, args.starts
     if q == "free":
         q_low, q_high = surrogate.dynamic_pressure_range
         extra["dynamic_pressure_bounds"] = (max(bounds[0], q_low), min(bounds[1], q_high))
@@ -357,6 +360,9 @@ def add_optimize_parser(subparsers, parser_class=None) -> argparse.ArgumentParse
     parser.add_argument("--solver", default="slsqp", choices=SOLVERS,
                         help="solver of the direct method at constant q: slsqp (default) or "
                         "ipopt (CasADi; sparse, for hundreds of nodes and more)")
+    parser.add_argument("--starts", type=int, default=8,
+                        help="starts of the direct method (default 8; with --q-kpa free the "
+                             "first is the dynamic-programming grid's optimum)")
     parser.add_argument("--convergence", metavar="N1,N2,...",
                         help="also optimise the first method at these node counts and print "
                         "the change, the observed order and Richardson's error estimate "

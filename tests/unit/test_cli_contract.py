@@ -129,6 +129,7 @@ BAD_VALUES = {
     "--dpi": ["0"],
     "--workers": ["0"],
     "--nodes": ["1"],
+    "--starts": ["0"],
     "--tanks": ["0"],
     "--simulation-nodes": ["1"],
     "--er-max": ["0"],

@@ -28,7 +28,7 @@ FREE_BOUNDS = (50e3, 100e3)
 def run_free_altitude(surrogate, *, mach, fuel_fraction_start: float, nodes: int,
                       bounds=FREE_BOUNDS, dynamic_pressure_start: float | None = None,
                       dynamic_pressure_end: float | None = None, constant: bool = True,
-                      solver: str = "slsqp"):
+                      solver: str = "slsqp", starts: int = 8):
     """Return (free path or None, constant-q direct runs, message) of a study.
 
     Parameters
@@ -50,6 +50,8 @@ def run_free_altitude(surrogate, *, mach, fuel_fraction_start: float, nodes: int
         Also run the direct optimum at each map q inside the bounds (default).
     solver : {"slsqp", "ipopt"}
         Solver of every direct run (:func:`~hyperascent.trajectory.optimize.optimize_ascent`).
+    starts : int
+        Starts of every direct run (the free path's first is the grid optimum).
 
     Returns
     -------
@@ -81,7 +83,8 @@ def run_free_altitude(surrogate, *, mach, fuel_fraction_start: float, nodes: int
         try:
             runs.append(MethodRun(**common, trajectory=optimize_ascent(
                 surrogate, start, end, float(q), fuel_fraction_start=fuel_fraction_start,
-                method="direct", nodes=nodes, spacing="mach", solver=solver)))
+                method="direct", nodes=nodes, spacing="mach", solver=solver,
+                starts=starts)))
         except HyperAscentError as error:
             runs.append(MethodRun(**common, error=str(error)))
     try:
@@ -89,7 +92,8 @@ def run_free_altitude(surrogate, *, mach, fuel_fraction_start: float, nodes: int
                                      fuel_fraction_start=fuel_fraction_start, method="direct",
                                      nodes=nodes, dynamic_pressure_bounds=(low, high),
                                      dynamic_pressure_start=dynamic_pressure_start,
-                                     dynamic_pressure_end=dynamic_pressure_end, solver=solver)
+                                     dynamic_pressure_end=dynamic_pressure_end, solver=solver,
+                                     starts=starts)
     except HyperAscentError as error:
         return None, runs, f"The free-altitude optimiser could not fly this ascent: {error}"
     return trajectory, runs, ""

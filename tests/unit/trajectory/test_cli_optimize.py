@@ -149,6 +149,16 @@ def test_free_altitude_grid_row_and_ipopt_polish(multi_q_map_file, capsys):
     assert rows["ipopt"][-2]["fuel_used_kg"] == pytest.approx(free["fuel_used_kg"], rel=1e-6)
 
 
+def test_one_start_at_free_altitude_is_the_polished_grid_optimum(multi_q_map_file, capsys):
+    """--starts 1: only the grid start; on this map it reaches the 8-start optimum (1e-9)."""
+    common = ("--map", str(multi_q_map_file), "--q-kpa", "free", "--nodes", "9", "--fuel",
+              "0.5", "--method", "direct")
+    one = run_json(capsys, *common, "--starts", "1")["results"][-1]
+    eight = run_json(capsys, *common)["results"][-1]
+    assert "from 1 starts" in one["message"] and "from 8 starts" in eight["message"]
+    assert one["fuel_used_kg"] == pytest.approx(eight["fuel_used_kg"], rel=1e-9)
+
+
 def test_free_altitude_node_convergence_is_reported(multi_q_map_file, capsys):
     """--convergence with --q-kpa free: the free path at each count, its first count's fuel the
     free row's when the counts start at --nodes (same bounds, ends and solver)."""
@@ -177,6 +187,7 @@ def test_free_altitude_human_output_lists_q_at_the_nodes(multi_q_map_file, capsy
     (["--q-kpa", "-5"], ["--q-kpa -5", "> 0 kPa"]),
     (["--q-kpa", "free", "--q-bounds", "100:50"], ["--q-bounds 100:50", "LOW < HIGH"]),
     (["--q-kpa", "free", "--method", "sequential"], ["--method sequential", "direct"]),
+    (["--starts", "0"], ["--starts 0", "at least 1"]),
 ])
 def test_bad_free_altitude_options_are_named(args, words, capsys, tmp_path):
     status = cli.main(["optimize", "--map", str(tmp_path / "none.nc"), *args])
