@@ -8,6 +8,8 @@ import dataclasses
 import numpy as np
 import pytest
 from _models import CoveredModel, QuadraticModel
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from hyperascent.errors import InputError
 from hyperascent.trajectory import optimize as optimize_module
@@ -44,6 +46,24 @@ def test_the_grid_schedule_is_feasible_for_the_direct_method(angle_deg):
     assert traj.fuel_used == pytest.approx(
         fuel_used(traj.speed, traj.acceleration, traj.fuel_mass_flow), rel=1e-12)
     assert direct(max_flight_path_angle=angle).fuel_used <= traj.fuel_used * (1 + 1e-9)
+
+
+@settings(max_examples=15, deadline=None)
+@given(pressure=st.floats(-0.5, 0.5), pressure_mach=st.floats(-0.2, 0.2),
+       angle_deg=st.floats(0.3, 6.0), nodes=st.integers(3, 8))
+def test_every_grid_schedule_meets_the_direct_method_s_constraints(pressure, pressure_mach,
+                                                                   angle_deg, nodes):
+    """Whatever the model's q dependence and the |γ| bound: the segment bounds imply the
+    np.gradient one (Eq. 10), so the grid's schedule is feasible for the direct method."""
+    model = dataclasses.replace(CROSSING, pressure_slope=pressure,
+                                pressure_mach_slope=pressure_mach)
+    angle = np.radians(angle_deg)
+    traj = grid(model, nodes=nodes, levels=6, pressures=6, max_flight_path_angle=angle)
+    assert np.all(np.abs(traj.flight_path_angle) <= angle * (1 + 1e-9))
+    assert np.all(traj.acceleration <= traj.max_acceleration * (1 + 1e-9))
+    assert np.all(np.diff(traj.speed) > 0.0)
+    q = np.asarray(traj.dynamic_pressure)
+    assert np.all((q >= 50e3 - 1e-6) & (q <= 100e3 + 1e-6))
 
 
 def test_nested_finer_grids_never_burn_more_and_close_on_the_direct_optimum():
