@@ -26,7 +26,7 @@ from hyperascent.errors import ConvergenceError
 from hyperascent.trajectory._optimize_path import Path, _density_log_slope
 from hyperascent.trajectory._optimize_problem import Problem
 
-__all__ = ["best_free_start", "finish_free_start", "free_acceleration_box", "free_path",
+__all__ = ["best_free_start", "finish_free_start", "free_path", "free_problem",
            "free_schedule"]
 
 _Q_STEP = 1e-6  # relative step of the central differences in q
@@ -52,6 +52,12 @@ def free_path(mach: np.ndarray, dynamic_pressure: np.ndarray) -> Path:
                 altitude=altitude, dynamic_pressure=np.asarray(dynamic_pressure, dtype=float),
                 density_log_slope=_density_log_slope(altitude))
 
+
+
+def free_problem(base: Problem, dynamic_pressure: np.ndarray) -> Problem:
+    """Return ``base`` (model, Mach nodes, starting fuel, a_min) on the free path of ``q`` [Pa]."""
+    return Problem(base.model, free_path(base.path.mach, dynamic_pressure),
+                   base.fuel_fraction_start, base.min_acceleration, base.tolerance)
 
 def _q_pair(q, covered):
     """Return q just above and below each node's, within the model range ``covered`` [Pa]."""
@@ -130,8 +136,7 @@ def free_schedule(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angl
         key = x.tobytes()
         if cache.get("key") != key:
             a, q = x[:n], x[n:] * q_ref
-            problem = Problem(base.model, free_path(mach, q), base.fuel_fraction_start,
-                              base.min_acceleration, base.tolerance)
+            problem = free_problem(base, q)
             speed_slope, height_slope, up, down = _q_slopes(mach, q, covered)
             profile = problem.fuel_profile(a)
             sens = _sensitivity(problem, a, profile, speed_slope)
@@ -183,7 +188,7 @@ def free_schedule(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angl
         jac[:, n:] *= q_ref
         return jac
 
-    ceiling = free_acceleration_box(base, q_low, q_high)
+    ceiling = base.acceleration_box((q_low, q_high))
     bounds = list(zip(np.full(n, base.min_acceleration), ceiling, strict=True)) + list(
         zip(q_low / q_ref, q_high / q_ref, strict=True))
     first = np.concatenate([starts[0][0], np.clip(starts[0][1], q_low, q_high) / q_ref])
@@ -208,20 +213,6 @@ def free_schedule(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angl
     return best_free_start("SLSQP", len(starts), results, failure)
 
 
-def free_acceleration_box(base: Problem, q_low: np.ndarray, q_high: np.ndarray) -> np.ndarray:
-    """Upper bound of a at each node of a free path [m/s^2].
-
-    Twice the highest envelope over the fuel samples and the two q bounds (at
-    least a_min), capped at the model's cover: :meth:`Problem.acceleration_box`
-    with q free.
-    """
-    mach = base.path.mach
-    tops = [np.nan_to_num(base.model.max_acceleration(mach, f, q), nan=0.0)
-            for f in base.fraction_samples for q in (q_low, q_high)]
-    return np.minimum(2.0 * np.maximum(np.max(tops, axis=0), base.min_acceleration),
-                      max(base.acceleration_ceiling, base.min_acceleration))
-
-
 def finish_free_start(base: Problem, acceleration: np.ndarray, dynamic_pressure: np.ndarray,
                       q_low: np.ndarray, q_high: np.ndarray, sine: float):
     """Put a solver's free-altitude result on its path and onto the envelope.
@@ -237,8 +228,7 @@ def finish_free_start(base: Problem, acceleration: np.ndarray, dynamic_pressure:
         not increase along the path.
     """
     q = np.clip(dynamic_pressure, q_low, q_high)
-    problem = Problem(base.model, free_path(base.path.mach, q), base.fuel_fraction_start,
-                      base.min_acceleration, base.tolerance)
+    problem = free_problem(base, q)
     if np.any(np.diff(problem.path.speed) <= 0.0):
         return None
     a = problem.follow_envelope(acceleration, problem.min_acceleration)

@@ -32,8 +32,8 @@ from hyperascent.errors import ConvergenceError, InputError
 from hyperascent.trajectory._optimize_free import (
     best_free_start,
     finish_free_start,
-    free_acceleration_box,
     free_path,
+    free_problem,
 )
 from hyperascent.trajectory._optimize_ipopt import (
     callback_class,
@@ -63,9 +63,7 @@ class _FreeNodeFunctions:
     def __init__(self, base: Problem, q_ref: float, covered: tuple[float, float]):
         self.model, self.mach, self.q_ref = base.model, base.path.mach, q_ref
         self.fraction_low, self.fraction_high = base.fraction_bounds
-        ranged = getattr(base.model, "acceleration_range", None)
-        self.acceleration_low = base.min_acceleration if ranged is None \
-            else max(base.min_acceleration, float(ranged[0]))
+        self.acceleration_low = base.acceleration_floor
         self.acceleration_high = base.acceleration_ceiling
         self.x_low, self.x_high = covered[0] / q_ref, covered[1] / q_ref
 
@@ -164,7 +162,7 @@ def free_ipopt_schedule(base: Problem, q_low: np.ndarray, q_high: np.ndarray, ma
     ca = casadi_module()
     n = base.path.size
     first_q = np.clip(starts[0][1], q_low, q_high)
-    scale = max(float(_problem(base, first_q).fuel_profile(starts[0][0]).burnt[-1]), 1e-12)
+    scale = max(float(free_problem(base, first_q).fuel_profile(starts[0][0]).burnt[-1]), 1e-12)
     nlp, (lbx, ubx, lbg, ubg), q_ref, _callbacks = free_nlp(base, q_low, q_high, max_angle, scale)
     options = {"ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False,
                "ipopt.max_iter": int(max_iterations), "ipopt.tol": 1e-10,
@@ -179,7 +177,7 @@ def free_ipopt_schedule(base: Problem, q_low: np.ndarray, q_high: np.ndarray, ma
         q0 = np.clip(np.asarray(q0, dtype=float), q_low, q_high)
         a0 = np.clip(np.asarray(a0, dtype=float), a_low, a_high)
         try:
-            w0 = np.clip(_problem(base, q0).fuel_profile(a0).burnt / scale, w_low, w_high)
+            w0 = np.clip(free_problem(base, q0).fuel_profile(a0).burnt / scale, w_low, w_high)
             found = solver(x0=np.concatenate([a0, q0 / q_ref, w0]), lbx=lbx, ubx=ubx, lbg=lbg,
                            ubg=ubg)
             stats = solver.stats()
@@ -252,14 +250,9 @@ def free_nlp(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angle: fl
     w_high = np.full(n, (f_start - functions.fraction_low) * capacity / scale)
     w_low[0] = w_high[0] = 0.0
     lbx = np.concatenate([np.full(n, functions.acceleration_low), q_low / q_ref, w_low])
-    ubx = np.concatenate([free_acceleration_box(base, q_low, q_high), q_high / q_ref, w_high])
+    ubx = np.concatenate([base.acceleration_box((q_low, q_high)), q_high / q_ref, w_high])
     lbg = np.zeros(5 * n - 2)
     ubg = np.concatenate([np.zeros(n - 1), np.full(4 * n - 1, np.inf)])
     callbacks = [*model.values(), path]  # CasADi keeps no reference: the caller must
     return nlp, (lbx, ubx, lbg, ubg), q_ref, callbacks
 
-
-def _problem(base: Problem, q: np.ndarray) -> Problem:
-    """Return the base problem on the free path of dynamic pressures ``q`` [Pa]."""
-    return Problem(base.model, free_path(base.path.mach, q), base.fuel_fraction_start,
-                   base.min_acceleration, base.tolerance)

@@ -100,9 +100,7 @@ class _NodeFunctions:
         self.problem = problem
         self.nodes = np.arange(problem.path.size)
         self.fraction_low, self.fraction_high = problem.fraction_bounds
-        covered = getattr(problem.model, "acceleration_range", None)
-        self.acceleration_low = problem.min_acceleration if covered is None \
-            else max(problem.min_acceleration, float(covered[0]))
+        self.acceleration_low = problem.acceleration_floor
         self.acceleration_high = problem.acceleration_ceiling
 
     def _fraction(self, f: np.ndarray) -> np.ndarray:

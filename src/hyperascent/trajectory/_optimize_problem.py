@@ -79,6 +79,17 @@ class Problem:
         return np.diff(self.path.speed)
 
     @property
+    def acceleration_floor(self) -> float:
+        """Lowest acceleration a solver may move to [m/s^2].
+
+        a_min, or the model's lowest covered acceleration (``model.acceleration_range``)
+        if that is higher.
+        """
+        covered = getattr(self.model, "acceleration_range", None)
+        return self.min_acceleration if covered is None \
+            else max(self.min_acceleration, float(covered[0]))
+
+    @property
     def acceleration_ceiling(self) -> float:
         """Highest acceleration the model covers [m/s^2] (``model.acceleration_range`` if any)."""
         covered = getattr(self.model, "acceleration_range", None)
@@ -102,15 +113,21 @@ class Problem:
             return 0.0, 1.0
         return max(0.0, float(covered[0])), min(1.0, float(covered[1]))
 
-    def acceleration_box(self) -> np.ndarray:
+    def acceleration_box(self, dynamic_pressures=None) -> np.ndarray:
         """Upper bound of a_i for the direct solvers [m/s^2], per node.
 
         Twice the highest envelope over :attr:`fraction_samples` (above the
         envelope, not on it, so that one constraint does not appear twice in a
         solver's subproblem), within the accelerations the model covers.
+        ``dynamic_pressures``: q profiles [Pa] (each (n,)) to take the envelope at
+        instead of the path's (free altitude: its two bounds).
         """
         nodes = np.arange(self.path.size)
-        box = [np.nan_to_num(self.envelope(nodes, f), nan=0.0) for f in self.fraction_samples]
+        if dynamic_pressures is None:
+            box = [np.nan_to_num(self.envelope(nodes, f), nan=0.0) for f in self.fraction_samples]
+        else:
+            box = [np.nan_to_num(self.model.max_acceleration(self.path.mach, f, q), nan=0.0)
+                   for f in self.fraction_samples for q in dynamic_pressures]
         return np.minimum(2.0 * np.maximum(np.max(box, axis=0), self.min_acceleration),
                           max(self.acceleration_ceiling, self.min_acceleration))
 

@@ -34,7 +34,7 @@ from hyperascent.trajectory._free_dynamic_programming import (
     free_seed,
 )
 from hyperascent.trajectory._optimize_direct import direct_schedule, start_schedules
-from hyperascent.trajectory._optimize_free import finish_free_start, free_path, free_schedule
+from hyperascent.trajectory._optimize_free import finish_free_start, free_problem, free_schedule
 from hyperascent.trajectory._optimize_free_ipopt import free_ipopt_schedule
 from hyperascent.trajectory._optimize_inputs import checked_count, checked_free, checked_problem
 from hyperascent.trajectory._optimize_ipopt import ipopt_schedule
@@ -194,11 +194,8 @@ def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fractio
             pressures = checked_count("dynamic_pressure_levels", dynamic_pressure_levels, 2)
             a, q, message = free_dynamic_programming_schedule(problem, q_low, q_high, angle,
                                                               levels, pressures)
-            return build_trajectory(Problem(model, free_path(problem.path.mach, q),
-                                            problem.fuel_fraction_start,
-                                            problem.min_acceleration, problem.tolerance),
-                                    a, method=method, converged=True, message=message,
-                                    free_altitude=True)
+            return build_trajectory(free_problem(problem, q), a, method=method,
+                                    converged=True, message=message, free_altitude=True)
         return _free_ascent(problem, q_low, q_high, angle, count, seed, solver)
     problem = checked_problem(model, mach_start, mach_end, dynamic_pressure, fuel_fraction_start,
                               nodes, min_acceleration, spacing)
@@ -249,9 +246,7 @@ def _free_ascent(base: Problem, q_low, q_high, angle: float, count: int, seed: i
     grid_start, grid_message = free_seed(base, q_low, q_high, angle)
     starts = [grid_start]
     for q in profiles[:count - 1]:
-        problem = Problem(base.model, free_path(base.path.mach, q), base.fuel_fraction_start,
-                          base.min_acceleration, base.tolerance)
-        starts.append((sequential_schedule(problem), q))
+        starts.append((sequential_schedule(free_problem(base, q)), q))
     optimiser = free_ipopt_schedule if solver == "ipopt" else free_schedule
     a, q, converged, message = optimiser(base, q_low, q_high, angle, starts)
     sine = float(np.sin(angle))
@@ -264,7 +259,5 @@ def _free_ascent(base: Problem, q_low, q_high, angle: float, count: int, seed: i
         # worse stationary point (Ipopt on the coarse MAX-1B map, docs/models/trajectory.md)
         a, q, converged = grid[2], grid[3], False
         message += f"; kept that start, which burns less ({grid[1]:.10g} kg) than its polish"
-    problem = Problem(base.model, free_path(base.path.mach, q), base.fuel_fraction_start,
-                      base.min_acceleration, base.tolerance)
-    return build_trajectory(problem, a, method="direct", converged=converged, message=message,
-                            free_altitude=True)
+    return build_trajectory(free_problem(base, q), a, method="direct", converged=converged,
+                            message=message, free_altitude=True)
