@@ -144,6 +144,18 @@ def _failed_row(name, nodes, error) -> dict:
             "nodes": nodes, "message": f"not flyable: {error}"}
 
 
+def _free_ends(args) -> dict:
+    """``--q-start``, ``--q-end`` as optimize_ascent's fixed-end arguments [Pa] (None: free)."""
+    return {"dynamic_pressure_start": None if args.q_start is None else args.q_start * 1e3,
+            "dynamic_pressure_end": None if args.q_end is None else args.q_end * 1e3}
+
+
+def _free_bounds(surrogate, bounds) -> tuple[float, float]:
+    """``--q-bounds`` [Pa] clipped to the surrogate's dynamic pressures."""
+    q_low, q_high = surrogate.dynamic_pressure_range
+    return max(bounds[0], q_low), min(bounds[1], q_high)
+
+
 def _free_altitude_runs(surrogate, mach_start, mach_end, args, bounds):
     """(rows, best): constant-q direct optima at the map's q within the bounds, then free q.
 
@@ -151,8 +163,7 @@ def _free_altitude_runs(surrogate, mach_start, mach_end, args, bounds):
     """
     from hyperascent.report.html import run_free_altitude
 
-    ends = {"dynamic_pressure_start": None if args.q_start is None else args.q_start * 1e3,
-            "dynamic_pressure_end": None if args.q_end is None else args.q_end * 1e3}
+    ends = _free_ends(args)
     best, runs, message = run_free_altitude(surrogate, mach=(mach_start, mach_end),
                                             fuel_fraction_start=args.fuel, nodes=args.nodes,
                                             bounds=bounds, solver=args.solver,
@@ -164,8 +175,7 @@ def _free_altitude_runs(surrogate, mach_start, mach_end, args, bounds):
             else _failed_row(run.label, args.nodes, run.error) for run in runs]
     if best is None:
         raise OptimizeCommandError(message)
-    q_low, q_high = surrogate.dynamic_pressure_range
-    low, high = max(bounds[0], q_low), min(bounds[1], q_high)
+    low, high = _free_bounds(surrogate, bounds)
     fixed = "".join(f", {name} {value / 1e3:g} kPa" for name, value in
                     (("start", ends["dynamic_pressure_start"]),
                      ("end", ends["dynamic_pressure_end"])) if value is not None)
@@ -250,10 +260,7 @@ def _node_study(surrogate, mach_start, mach_end, q, args, method, counts, accele
     if method == "direct":
         extra["solver"], extra["starts"] = args.solver, args.starts
     if q == "free":
-        q_low, q_high = surrogate.dynamic_pressure_range
-        extra["dynamic_pressure_bounds"] = (max(bounds[0], q_low), min(bounds[1], q_high))
-        extra["dynamic_pressure_start"] = None if args.q_start is None else args.q_start * 1e3
-        extra["dynamic_pressure_end"] = None if args.q_end is None else args.q_end * 1e3
+        extra.update(_free_ends(args), dynamic_pressure_bounds=_free_bounds(surrogate, bounds))
     study = node_convergence(surrogate, mach_start, mach_end, q, args.fuel, method,
                              nodes=counts, **extra)
     return {"method": method, "nodes": [int(n) for n in study.nodes],
