@@ -20,6 +20,15 @@ a positive-weighted mean of the two segments' slopes (and at an end node that
 end's segment slope), so every schedule found here is feasible for the direct
 method: the grid's optimum is an upper bound on the direct method's, and a
 start from which a local solver cannot fall into a worse basin than this grid's.
+
+With ``climb_gravity`` the model is taken at κ a
+(:mod:`~hyperascent.trajectory._free_gravity`), κ from the slopes of the
+segment that reaches the state: (V + g s)/(V + g s_q) with s the segment's and
+s_q that of the constant-q path at the state's q from the previous node's Mach
+number (the first node, reached by no segment, as on a constant-q climb). The
+direct method's κ uses both of a node's segments, so its envelope can differ
+from the grid's by the difference of the two slopes; a grid schedule is
+projected onto the direct method's envelope when it starts it.
 """
 
 from __future__ import annotations
@@ -27,6 +36,7 @@ from __future__ import annotations
 import numpy as np
 
 from hyperascent.errors import ConvergenceError
+from hyperascent.trajectory._free_gravity import gravity
 from hyperascent.trajectory._optimize_free import free_path
 from hyperascent.trajectory._optimize_problem import Problem
 
@@ -38,30 +48,42 @@ _SWEEPS = 200
 
 
 class _Layer:
-    """The states of one node: q, a (NaN: on the envelope), V, h; labels once reached."""
+    """The states of one node: q, a (NaN: on the envelope), V, h; labels once reached.
 
-    def __init__(self, mach: float, pressures: np.ndarray, grid: np.ndarray):
+    ``level_slope``: dh/dV of the constant-q path at each state's q from the previous
+    node's Mach number ``mach_before`` [s] (None for the first node).
+    """
+
+    def __init__(self, mach: float, pressures: np.ndarray, grid: np.ndarray,
+                 mach_before: float | None = None):
         self.q = np.repeat(pressures, grid.size + 1)
         self.level = np.tile(np.append(grid, np.nan), pressures.size)
         nodes = free_path(np.full(self.q.size, mach), self.q)
         self.speed, self.altitude = nodes.speed, nodes.altitude
         self.mach = mach
+        self.level_slope = None
+        if mach_before is not None:
+            before = free_path(np.full(self.q.size, mach_before), self.q)
+            self.level_slope = ((self.altitude - before.altitude)
+                                / (self.speed - before.speed))
 
 
-def _fuel(problem: Problem, mach, q, a, burnt, rate, step, envelope: bool):
-    """Solve u = u' + ½ (r' + mdot(M, a, f(u), q) / a) ΔV for each pair.
+def _fuel(problem: Problem, mach, q, a, burnt, rate, step, envelope: bool, factor):
+    """Solve u = u' + ½ (r' + mdot(M, κ a, f(u), q) / a) ΔV for each pair.
 
-    a is on the envelope when ``envelope``. Returns (u, a, f, whether the model
-    covers the fuel on board).
+    a is on the envelope (a_max / κ) when ``envelope``; ``factor``: κ [-]. Returns
+    (u, a, f, whether the model covers the fuel on board).
     """
     floor = problem.fraction_samples[0]
     u = burnt + rate * step
     for _ in range(_SWEEPS):
         fraction = np.clip(problem.fraction(u), floor, 1.0)
         if envelope:
-            top = np.asarray(problem.model.max_acceleration(mach, fraction, q), dtype=float)
+            top = np.asarray(problem.model.max_acceleration(mach, fraction, q),
+                             dtype=float) / factor
             a = np.where(top >= problem.min_acceleration, top, problem.min_acceleration)
-        flow = np.asarray(problem.model.fuel_mass_flow(mach, a, fraction, q), dtype=float)
+        flow = np.asarray(problem.model.fuel_mass_flow(
+            mach, np.clip(factor * a, *problem.equivalent_range), fraction, q), dtype=float)
         new = burnt + 0.5 * (rate + flow / a) * step
         done = np.max(np.abs(new - u), initial=0.0) <= problem.tolerance
         u = new
@@ -111,7 +133,8 @@ def free_dynamic_programming_schedule(base: Problem, q_low: np.ndarray, q_high: 
                        dtype=float) for f in base.fraction_samples]
     top = float(np.nanmax(tops)) if np.any(np.isfinite(tops)) else base.min_acceleration
     grid = np.linspace(base.min_acceleration, max(top, base.min_acceleration), levels)
-    layers = [_Layer(float(mach[i]), pressures[i], grid) for i in range(n)]
+    layers = [_Layer(float(mach[i]), pressures[i], grid, float(mach[i - 1]) if i else None)
+              for i in range(n)]
 
     first = layers[0]
     f0 = np.full(first.q.size, base.fuel_fraction_start)
@@ -134,6 +157,10 @@ def free_dynamic_programming_schedule(base: Problem, q_low: np.ndarray, q_high: 
             step > 0.0, step, 1.0)
         keep = (step > 0.0) & (np.abs(a[pair_src] * slope) <= source.speed[pair_src] * sine)
         pair_src, pair_tgt, step, slope = (x[keep] for x in (pair_src, pair_tgt, step, slope))
+        factor = np.ones(pair_src.size)
+        if base.climb_gravity:  # κ of the segment reaching the target (module docstring)
+            v, g = target.speed[pair_tgt], gravity(target.altitude[pair_tgt])
+            factor = (v + g * slope) / (v + g * target.level_slope[pair_tgt])
         u = np.full(pair_src.size, np.inf)
         a_pair = np.full(pair_src.size, np.nan)
         on_envelope = np.isnan(target.level[pair_tgt])
@@ -143,14 +170,15 @@ def free_dynamic_programming_schedule(base: Problem, q_low: np.ndarray, q_high: 
             level = target.level[pair_tgt[m]]
             u_m, a_m, fraction, covered = _fuel(
                 base, target.mach, q, level, burnt[pair_src[m]], rate[pair_src[m]], step[m],
-                envelope=kind)
+                envelope=kind, factor=factor[m])
             top_m = np.asarray(base.model.max_acceleration(target.mach, fraction, q),
-                               dtype=float)
+                               dtype=float) / factor[m]
             # on the envelope a_m is its value at the fuel of the last sweep, within the
             # trapezoid's tolerance of top_m: compare top_m with a_min, not with a_m
             below_top = (top_m >= base.min_acceleration) if kind else (a_m <= top_m)
             feasible = covered & (a_m >= base.min_acceleration) & below_top & (
-                np.abs(a_m * slope[m]) <= target.speed[pair_tgt[m]] * sine)
+                np.abs(a_m * slope[m]) <= target.speed[pair_tgt[m]] * sine) & (
+                factor[m] * a_m >= base.equivalent_range[0])
             u[m] = np.where(feasible, u_m, np.inf)
             a_pair[m] = a_m
         # least fuel into each target state
@@ -163,10 +191,13 @@ def free_dynamic_programming_schedule(base: Problem, q_low: np.ndarray, q_high: 
         a[pair_tgt[best]] = np.where(np.isfinite(u[best]), a_pair[best], base.min_acceleration)
         parent = np.full(target.q.size, -1)
         parent[pair_tgt[best]] = pair_src[best]
+        kappa = np.ones(target.q.size)
+        kappa[pair_tgt[best]] = factor[best]
         fraction = np.clip(base.fraction(np.where(np.isfinite(burnt), burnt, 0.0)),
                            base.fraction_samples[0], 1.0)
-        rate = np.asarray(base.model.fuel_mass_flow(target.mach, a, fraction, target.q),
-                          dtype=float) / a
+        rate = np.asarray(base.model.fuel_mass_flow(
+            target.mach, np.clip(kappa * a, *base.equivalent_range), fraction, target.q),
+            dtype=float) / a
         accelerations.append(a)
         parents.append(parent)
     if not np.any(np.isfinite(burnt)):
@@ -212,7 +243,7 @@ def free_seed(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angle: f
         low, high = (np.interp(coarse, mach, bound) for bound in (q_low, q_high))
         low[0], high[0], low[-1], high[-1] = q_low[0], q_high[0], q_low[-1], q_high[-1]
         grid_problem = Problem(base.model, free_path(coarse, high), base.fuel_fraction_start,
-                               base.min_acceleration, base.tolerance)
+                               base.min_acceleration, base.tolerance, base.climb_gravity)
     else:
         coarse, low, high, grid_problem = mach, q_low, q_high, base
     a, q, message = free_dynamic_programming_schedule(grid_problem, low, high, max_angle,

@@ -10,8 +10,13 @@ h_i = h(q_i, M_i); the fuel is Eq. (15) over the V_i the altitudes give:
                 V_i+1 > V_i,   q_1, q_n fixed or free.
 
 dh/dV is the second-order finite difference of the nodes' (V_i, h_i)
-(:func:`numpy.gradient`). The fuel gradient is exact (forward sensitivities
-of the recursion with the ∂mdot/∂q of the model and dV_i/dq_i); dV/dq, dh/dq,
+(:func:`numpy.gradient`). With ``climb_gravity`` (the default of
+:func:`~hyperascent.trajectory.optimize.optimize_ascent`) the flow and the
+envelope are the model's at κ_i a_i, the constant-q acceleration with the same
+thrust minus drag as a_i on the path's own γ
+(:mod:`~hyperascent.trajectory._free_gravity`); κ_i depends on q_i−1, q_i and
+q_i+1. The fuel gradient is exact (forward sensitivities of the recursion with
+the ∂mdot/∂q of the model, ∂κ/∂q and dV_i/dq_i); dV/dq, dh/dq, ∂κ/∂q,
 ∂a_max/∂q and the γ rows use central differences of the atmosphere and the
 envelope.
 """
@@ -23,6 +28,7 @@ from scipy.optimize import minimize
 
 from hyperascent.atmosphere import altitude_for_dynamic_pressure, us76
 from hyperascent.errors import ConvergenceError
+from hyperascent.trajectory._free_gravity import gravity_factor, level_slope
 from hyperascent.trajectory._optimize_path import Path, _density_log_slope
 from hyperascent.trajectory._optimize_problem import Problem
 
@@ -32,7 +38,7 @@ __all__ = ["best_free_start", "finish_free_start", "free_path", "free_problem",
 _Q_STEP = 1e-6  # relative step of the central differences in q
 
 
-def free_path(mach: np.ndarray, dynamic_pressure: np.ndarray) -> Path:
+def free_path(mach: np.ndarray, dynamic_pressure: np.ndarray, gravity: bool = False) -> Path:
     """Nodes at given Mach numbers and dynamic pressures.
 
     Parameters
@@ -41,23 +47,31 @@ def free_path(mach: np.ndarray, dynamic_pressure: np.ndarray) -> Path:
         Mach number of each node [-].
     dynamic_pressure : numpy.ndarray
         Dynamic pressure of each node [Pa].
+    gravity : bool
+        Also κ_i, the gravity factor of the path's own γ
+        (:func:`~hyperascent.trajectory._free_gravity.gravity_factor`; needs >= 2 nodes).
 
     Returns
     -------
     Path
-        h_i = h(q_i, M_i), V_i = M_i c(h_i) and d ln ρ/dh at each node.
+        h_i = h(q_i, M_i), V_i = M_i c(h_i) and d ln ρ/dh at each node (and κ_i).
     """
-    altitude = altitude_for_dynamic_pressure(dynamic_pressure, mach)
-    return Path(mach=np.asarray(mach, dtype=float), speed=mach * us76(altitude).speed_of_sound,
-                altitude=altitude, dynamic_pressure=np.asarray(dynamic_pressure, dtype=float),
-                density_log_slope=_density_log_slope(altitude))
+    mach = np.asarray(mach, dtype=float)
+    q = np.asarray(dynamic_pressure, dtype=float)
+    altitude = altitude_for_dynamic_pressure(q, mach)
+    speed = mach * us76(altitude).speed_of_sound
+    factor = (gravity_factor(speed, altitude, level_slope(mach, q, speed, altitude))
+              if gravity and mach.size >= 2 else None)
+    return Path(mach=mach, speed=speed, altitude=altitude, dynamic_pressure=q,
+                density_log_slope=_density_log_slope(altitude), acceleration_factor=factor)
 
 
 
 def free_problem(base: Problem, dynamic_pressure: np.ndarray) -> Problem:
-    """Return ``base`` (model, Mach nodes, starting fuel, a_min) on the free path of ``q`` [Pa]."""
-    return Problem(base.model, free_path(base.path.mach, dynamic_pressure),
-                   base.fuel_fraction_start, base.min_acceleration, base.tolerance)
+    """Return ``base`` (model, Mach nodes, starting fuel, a_min, gravity) on the path of q [Pa]."""
+    return Problem(base.model, free_path(base.path.mach, dynamic_pressure, base.climb_gravity),
+                   base.fuel_fraction_start, base.min_acceleration, base.tolerance,
+                   base.climb_gravity)
 
 def _q_pair(q, covered):
     """Return q just above and below each node's, within the model range ``covered`` [Pa]."""
@@ -72,30 +86,55 @@ def _q_slopes(mach, q, covered=(0.0, np.inf)):
     return (up.speed - down.speed) / width, (up.altitude - down.altitude) / width, up, down
 
 
-def _sensitivity(problem: Problem, a, profile, speed_slope) -> np.ndarray:
-    """S[i] = ∂u_i/∂(a, q) [n x 2n], exact derivative of Eq. (15) with moving V_i."""
+def _factor_jacobian(path: Path, up: Path, down: Path) -> np.ndarray:
+    """K[i, j] = ∂κ_i/∂q_j [1/Pa] by central differences (nonzero for |i − j| <= 1).
+
+    ``up`` and ``down`` are the nodes at q just above and below ``path``'s (:func:`_q_pair`).
+    """
+    n = path.size
+    level = [level_slope(p.mach, p.dynamic_pressure, p.speed, p.altitude)
+             for p in (path, up, down)]
+    jacobian = np.zeros((n, n))
+    for j in range(n):
+        sides = []
+        for side, side_level in ((up, level[1]), (down, level[2])):
+            v, h, slope = path.speed.copy(), path.altitude.copy(), level[0].copy()
+            v[j], h[j], slope[j] = side.speed[j], side.altitude[j], side_level[j]
+            sides.append(gravity_factor(v, h, slope))
+        jacobian[:, j] = (sides[0] - sides[1]) / (up.dynamic_pressure[j]
+                                                  - down.dynamic_pressure[j])
+    return jacobian
+
+
+def _sensitivity(problem: Problem, a, profile, speed_slope, factor_jacobian=None
+                 ) -> np.ndarray:
+    """S[i] = ∂u_i/∂(a, q) [n x 2n], exact derivative of Eq. (15) with moving V_i.
+
+    With gravity (``factor_jacobian`` K = ∂κ/∂q) node i's flow mdot(M_i, κ_i a_i, f_i, q_i)
+    moves with q_i−1..q_i+1: ∂mdot_i/∂q_j = (∂mdot/∂q)_i δ_ij + (∂mdot/∂a_eq)_i a_i K_ij.
+    """
     n, cap = a.size, problem.capacity
     nodes = np.arange(n)
-    p = problem.path
-    grad = problem.model.fuel_mass_flow_gradient(p.mach, a, np.clip(profile.fraction, 0, 1),
-                                                 p.dynamic_pressure)
-    d_a, d_f, d_q = (np.asarray(grad[k], dtype=float) for k in (1, 2, 3))
-    alpha = d_a / a - profile.flow / a**2
-    beta, gamma, rate = d_q / a, d_f / (a * cap), profile.flow / a
+    d_a, d_f, d_q = problem.flow_partials(nodes, a, profile.fraction)
+    alpha = d_a * problem.factor(nodes) / a - profile.flow / a**2
+    beta = np.diag(d_q / a)  # beta[i, j] = ∂r_i/∂q_j at fixed f_i
+    if factor_jacobian is not None:
+        beta += d_a[:, None] * factor_jacobian
+    gamma, rate = d_f / (a * cap), profile.flow / a
     h = problem.steps
     s, r = np.zeros((n, 2 * n)), np.zeros((n, 2 * n))
-    r[0, 0], r[0, n] = alpha[0], beta[0]
+    r[0, 0], r[0, n:] = alpha[0], beta[0]
     for i in nodes[1:]:
         rhs = s[i - 1] + 0.5 * h[i - 1] * r[i - 1]
         rhs[i] += 0.5 * h[i - 1] * alpha[i]
-        rhs[n + i] += 0.5 * h[i - 1] * beta[i]
+        rhs[n:] += 0.5 * h[i - 1] * beta[i]
         mean = 0.5 * (rate[i - 1] + rate[i])
         rhs[n + i] += mean * speed_slope[i]
         rhs[n + i - 1] -= mean * speed_slope[i - 1]
         s[i] = rhs / (1.0 + 0.5 * h[i - 1] * gamma[i])
         r[i] = -gamma[i] * s[i]
         r[i, i] += alpha[i]
-        r[i, n + i] += beta[i]
+        r[i, n:] += beta[i]
     return s
 
 
@@ -130,6 +169,7 @@ def free_schedule(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angl
     q_ref = float(np.max(q_high))
     covered = tuple(float(v) for v in base.model.dynamic_pressure_range)
     sine = np.sin(max_angle)
+    floor = base.equivalent_range[0]
     cache: dict = {}
 
     def at(x):
@@ -138,10 +178,13 @@ def free_schedule(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angl
             a, q = x[:n], x[n:] * q_ref
             problem = free_problem(base, q)
             speed_slope, height_slope, up, down = _q_slopes(mach, q, covered)
+            factor_jacobian = (_factor_jacobian(problem.path, up, down) if base.climb_gravity
+                               else None)
             profile = problem.fuel_profile(a)
-            sens = _sensitivity(problem, a, profile, speed_slope)
+            sens = _sensitivity(problem, a, profile, speed_slope, factor_jacobian)
             cache.update(key=key, problem=problem, profile=profile, sens=sens, a=a, q=q,
-                         vq=speed_slope, hq=height_slope, up=up, down=down)
+                         vq=speed_slope, hq=height_slope, up=up, down=down,
+                         kq=factor_jacobian)
         return cache
 
     def slope(speed, altitude):
@@ -152,8 +195,11 @@ def free_schedule(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angl
         p, a = c["problem"].path, c["a"]
         envelope = c["problem"].envelope(np.arange(n), c["profile"].fraction) - a
         climb = a * slope(p.speed, p.altitude)
-        return np.concatenate([envelope, p.speed * sine - climb, p.speed * sine + climb,
-                               np.diff(p.speed) - 1e-6 * (p.speed[-1] - p.speed[0])])
+        rows = [envelope, p.speed * sine - climb, p.speed * sine + climb,
+                np.diff(p.speed) - 1e-6 * (p.speed[-1] - p.speed[0])]
+        if base.climb_gravity:  # κ a within the model's accelerations
+            rows.append(c["problem"].factor(np.arange(n)) * a - floor)
+        return np.concatenate(rows)
 
     def jacobian(x):
         c = at(x)
@@ -163,11 +209,15 @@ def free_schedule(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angl
         d_env_f = np.nan_to_num(problem.envelope_slope(nodes, fraction))
         q_up, q_down = _q_pair(q, covered)
         on_board = np.clip(fraction, 0.0, 1.0)
+        kappa = problem.factor(nodes)
         d_env_q = (problem.model.max_acceleration(mach, on_board, q_up)
                    - problem.model.max_acceleration(mach, on_board, q_down)) / (q_up - q_down)
         env = d_env_f[:, None] * (-c["sens"] / problem.capacity)
         env[:, :n] -= eye
-        env[:, n:] += np.diag(np.nan_to_num(d_env_q))
+        env[:, n:] += np.diag(np.nan_to_num(d_env_q / kappa))
+        if c["kq"] is not None:  # envelope a_max / κ_i: −(a_max / κ_i²) ∂κ_i/∂q_j
+            top = np.nan_to_num(problem.envelope(nodes, fraction))
+            env[:, n:] -= (top / kappa)[:, None] * c["kq"]
         s0 = slope(p.speed, p.altitude)
         d_climb_q = np.empty((n, n))
         for j in range(n):
@@ -184,7 +234,10 @@ def free_schedule(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angl
         order = np.zeros((n - 1, 2 * n))
         order[:, n + 1:] += np.diag(c["vq"][1:])
         order[:, n:-1] -= np.diag(c["vq"][:-1])
-        jac = np.vstack([env, upper, lower, order])
+        rows = [env, upper, lower, order]
+        if c["kq"] is not None:
+            rows.append(np.hstack([np.diag(kappa), a[:, None] * c["kq"]]))
+        jac = np.vstack(rows)
         jac[:, n:] *= q_ref
         return jac
 

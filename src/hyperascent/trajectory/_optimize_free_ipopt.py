@@ -14,7 +14,12 @@ altitude of a node follow from its q alone, V_i = M_i c(h_i), h_i = h(q_i, M_i)
                 a_min <= a_i <= a_box,i,   q_low,i <= q_i <= q_high,i,   w_1 = 0
 
 (dh/dV)_i is :func:`numpy.gradient`'s second-order difference of the nodes'
-(V, h), written in CasADi symbols so that its derivatives are exact. The
+(V, h), written in CasADi symbols so that its derivatives are exact. With
+``climb_gravity`` the model is taken at a_eq,i = κ_i a_i and the envelope row
+is a_max − κ_i a_i, κ_i = (V_i + g_i s_i) / (V_i + g_i s_q,i)
+(:mod:`~hyperascent.trajectory._free_gravity`) in symbols too, with s the
+centred chord of the nodes, g_i = g0 (r0 / (r0 + h_i))² and s_q,i (a function
+of q_i) a callback. The
 model (mdot_f and a_max, functions of node i's a_i, f_i, q_i) and the path
 (V_i, h_i of q_i) enter as callbacks on all nodes at once: first partials
 of mdot_f are the model's exact gradient, those of a_max, V and h central
@@ -29,6 +34,7 @@ from __future__ import annotations
 import numpy as np
 
 from hyperascent.errors import ConvergenceError, InputError
+from hyperascent.trajectory._free_gravity import gravity, level_slope
 from hyperascent.trajectory._optimize_free import (
     best_free_start,
     finish_free_start,
@@ -63,8 +69,10 @@ class _FreeNodeFunctions:
     def __init__(self, base: Problem, q_ref: float, covered: tuple[float, float]):
         self.model, self.mach, self.q_ref = base.model, base.path.mach, q_ref
         self.fraction_low, self.fraction_high = base.fraction_bounds
-        self.acceleration_low = base.acceleration_floor
-        self.acceleration_high = base.acceleration_ceiling
+        # the model's acceleration: a, or κ a with gravity (which may leave a's box)
+        self.acceleration_low, self.acceleration_high = (
+            base.equivalent_range if base.climb_gravity
+            else (base.acceleration_floor, base.acceleration_ceiling))
         self.x_low, self.x_high = covered[0] / q_ref, covered[1] / q_ref
 
     @property
@@ -76,21 +84,27 @@ class _FreeNodeFunctions:
     def _fraction(self, f):
         return np.clip(f, self.fraction_low, self.fraction_high)
 
+    def _acceleration(self, a):
+        # outside the range the schedule is infeasible (a bound, or κ a's row); not asked
+        return np.clip(a, self.acceleration_low, self.acceleration_high)
+
     def flow(self, a, f, x):
         """[mdot_f] [kg/s]."""
-        return [np.asarray(self.model.fuel_mass_flow(self.mach, a, self._fraction(f),
-                                                     x * self.q_ref), dtype=float)]
+        return [np.asarray(self.model.fuel_mass_flow(self.mach, self._acceleration(a),
+                                                     self._fraction(f), x * self.q_ref),
+                           dtype=float)]
 
     def flow_partials(self, a, f, x):
         """[∂mdot/∂a [kg/m], ∂mdot/∂f [kg/s], ∂mdot/∂x [kg/s]] (the model's exact gradient)."""
-        grad = self.model.fuel_mass_flow_gradient(self.mach, a, self._fraction(f),
-                                                  x * self.q_ref)
+        grad = self.model.fuel_mass_flow_gradient(self.mach, self._acceleration(a),
+                                                  self._fraction(f), x * self.q_ref)
         d_a, d_f, d_q = (np.asarray(grad[k], dtype=float) for k in (1, 2, 3))
         return [d_a, d_f, d_q * self.q_ref]
 
     def flow_second(self, a, f, x):
         """Return the 3 × 3 second partials of mdot_f (central differences of the gradient)."""
-        return second_partials(self.flow_partials, [a, self._fraction(f), x], self.limits)
+        return second_partials(self.flow_partials, [self._acceleration(a), self._fraction(f), x],
+                               self.limits)
 
     def envelope(self, a, f, x):
         """[a_max] [m/s^2], 0 where nothing trims (so that no a > 0 is feasible there)."""
@@ -121,6 +135,19 @@ class _FreeNodeFunctions:
         """[d²V/dx², d²h/dx²] (central differences of the first partials)."""
         return second_partials(self.path_partials, [x], [(self.x_low, self.x_high)])
 
+    def level(self, x):
+        """[(dh/dV)_q] [s]: the constant-q slope at each node's q (``level_slope``)."""
+        nodes = free_path(self.mach, x * self.q_ref)
+        return [level_slope(self.mach, nodes.dynamic_pressure, nodes.speed, nodes.altitude)]
+
+    def level_partials(self, x):
+        """[d(dh/dV)_q/dx] [s] (central differences)."""
+        return central_difference(self.level, x, self.x_low, self.x_high)
+
+    def level_second(self, x):
+        """[d²(dh/dV)_q/dx²] [s] (central differences of the first partial)."""
+        return second_partials(self.level_partials, [x], [(self.x_low, self.x_high)])
+
 
 def _slope(ca, speed, altitude, n: int):
     """dh/dV at the nodes as :func:`numpy.gradient` (second order inside, first at the ends)."""
@@ -131,6 +158,16 @@ def _slope(ca, speed, altitude, n: int):
     back, ahead = speed[1:-1] - speed[:-2], speed[2:] - speed[1:-1]
     inside = (altitude[2:] * back**2 - altitude[:-2] * ahead**2
               + altitude[1:-1] * (ahead**2 - back**2)) / (back * ahead * (back + ahead))
+    return ca.vertcat(first, inside, last)
+
+
+def _chord(ca, speed, altitude, n: int):
+    """dh/dV at the nodes as :func:`~hyperascent.trajectory._free_gravity.node_slope`."""
+    first = (altitude[1] - altitude[0]) / (speed[1] - speed[0])
+    last = (altitude[n - 1] - altitude[n - 2]) / (speed[n - 1] - speed[n - 2])
+    if n == 2:
+        return ca.vertcat(first, last)
+    inside = (altitude[2:] - altitude[:-2]) / (speed[2:] - speed[:-2])
     return ca.vertcat(first, inside, last)
 
 
@@ -228,31 +265,43 @@ def free_nlp(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angle: fl
         partials = node_callback(f"{name}_partials", n, getattr(functions, f"{name}_partials"),
                                  3, second, inputs=3)
         model[name] = node_callback(name, n, getattr(functions, name), 1, partials, inputs=3)
-    path_second = node_callback("path_second", n, functions.path_second, 2, inputs=1)
-    path_partials = node_callback("path_partials", n, functions.path_partials, 2, path_second,
-                                  inputs=1)
-    path = node_callback("path", n, functions.path, 2, path_partials, inputs=1)
+    for name, outputs in (("path", 2), ("level", 1)):
+        second = node_callback(f"{name}_second", n, getattr(functions, f"{name}_second"),
+                               outputs, inputs=1)
+        partials = node_callback(f"{name}_partials", n, getattr(functions, f"{name}_partials"),
+                                 outputs, second, inputs=1)
+        model[name] = node_callback(name, n, getattr(functions, name), outputs, partials,
+                                    inputs=1)
 
     capacity, f_start = base.capacity, base.fuel_fraction_start
     a, x, w = (ca.MX.sym(name, n) for name in ("a", "x", "w"))
     fraction = f_start - scale * w / capacity
-    speed, altitude = path(x)
-    rate = model["flow"](a, fraction, x) / a
+    speed, altitude = model["path"](x)
+    slope = _slope(ca, speed, altitude, n)
+    equivalent = a
+    if base.climb_gravity:
+        g = gravity(altitude)
+        chord = _chord(ca, speed, altitude, n)
+        equivalent = a * (speed + g * chord) / (speed + g * model["level"](x))
+    rate = model["flow"](equivalent, fraction, x) / a
     trapezoid = w[1:] - w[:-1] - 0.5 * (speed[1:] - speed[:-1]) * (rate[:-1] + rate[1:]) / scale
-    margin = model["envelope"](a, fraction, x) - a
+    margin = model["envelope"](equivalent, fraction, x) - equivalent
     sine = float(np.sin(max_angle))
-    climb = a * _slope(ca, speed, altitude, n)
+    climb = a * slope
     order = speed[1:] - speed[:-1] - 1e-6 * (speed[n - 1] - speed[0])
-    nlp = {"x": ca.vertcat(a, x, w), "f": w[-1],
-           "g": ca.vertcat(trapezoid, margin, speed * sine - climb, speed * sine + climb, order)}
+    rows = [trapezoid, margin, speed * sine - climb, speed * sine + climb, order]
+    if base.climb_gravity:  # κ a within the model's accelerations
+        rows.append(equivalent - base.equivalent_range[0])
+    nlp = {"x": ca.vertcat(a, x, w), "f": w[-1], "g": ca.vertcat(*rows)}
 
     w_low = np.full(n, max(0.0, (f_start - functions.fraction_high) * capacity / scale))
     w_high = np.full(n, (f_start - functions.fraction_low) * capacity / scale)
     w_low[0] = w_high[0] = 0.0
-    lbx = np.concatenate([np.full(n, functions.acceleration_low), q_low / q_ref, w_low])
+    lbx = np.concatenate([np.full(n, base.acceleration_floor), q_low / q_ref, w_low])
     ubx = np.concatenate([base.acceleration_box((q_low, q_high)), q_high / q_ref, w_high])
-    lbg = np.zeros(5 * n - 2)
-    ubg = np.concatenate([np.zeros(n - 1), np.full(4 * n - 1, np.inf)])
-    callbacks = [*model.values(), path]  # CasADi keeps no reference: the caller must
+    inequalities = 5 * n - 1 if base.climb_gravity else 4 * n - 1
+    lbg = np.zeros(n - 1 + inequalities)
+    ubg = np.concatenate([np.zeros(n - 1), np.full(inequalities, np.inf)])
+    callbacks = list(model.values())  # CasADi keeps no reference: the caller must
     return nlp, (lbx, ubx, lbg, ubg), q_ref, callbacks
 

@@ -39,6 +39,10 @@ class Path:
         Dynamic pressure at each node [Pa].
     density_log_slope : numpy.ndarray
         d ln ρ / dh of the US 1976 atmosphere at each node [1/m].
+    acceleration_factor : numpy.ndarray or None
+        κ_i, the model's (constant-q climb's) acceleration per unit a at each node
+        [-] (free altitude, :mod:`~hyperascent.trajectory._free_gravity`); None: 1,
+        the path's γ is the constant-q climb's.
     """
 
     mach: np.ndarray
@@ -46,6 +50,7 @@ class Path:
     altitude: np.ndarray
     dynamic_pressure: np.ndarray
     density_log_slope: np.ndarray
+    acceleration_factor: np.ndarray | None = None
 
     @property
     def size(self) -> int:

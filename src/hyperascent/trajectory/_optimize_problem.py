@@ -60,6 +60,13 @@ class Problem:
         Lowest acceleration a schedule may use [m/s^2], > 0.
     tolerance : float
         Convergence of the fuel burnt at every node [kg].
+    climb_gravity : bool
+        Free altitude: evaluate the model at the equivalent constant-q acceleration
+        κ_i a_i of the path's own flight-path angle (the path's
+        ``acceleration_factor``, :mod:`~hyperascent.trajectory._free_gravity`), so
+        that the flow is mdot_f(M_i, κ_i a_i, f_i, q_i) and the envelope
+        a_i <= a_max / κ_i. The free-altitude solvers build their paths' κ when it
+        is set; a path without κ has κ = 1.
     """
 
     model: object
@@ -67,6 +74,7 @@ class Problem:
     fuel_fraction_start: float
     min_acceleration: float
     tolerance: float = 1e-10
+    climb_gravity: bool = False
 
     @property
     def capacity(self) -> float:
@@ -135,25 +143,60 @@ class Problem:
         """Fuel on board f = f_1 − u / C [-] after burning ``burnt`` [kg]."""
         return self.fuel_fraction_start - np.asarray(burnt, dtype=float) / self.capacity
 
+    @property
+    def equivalent_range(self) -> tuple[float, float]:
+        """Accelerations κ a the model may be asked for [m/s^2].
+
+        ``model.acceleration_range``, else [0, inf): thrust at least the drag.
+        """
+        covered = getattr(self.model, "acceleration_range", None)
+        return (0.0, np.inf) if covered is None else (float(covered[0]), float(covered[1]))
+
+    def factor(self, node) -> np.ndarray | float:
+        """κ at node(s) ``node``: the path's ``acceleration_factor``, or 1 [-]."""
+        kappa = self.path.acceleration_factor
+        return 1.0 if kappa is None else kappa[node]
+
+    def equivalent(self, node, acceleration) -> np.ndarray:
+        """Return the model's acceleration κ a at node(s) ``node`` [m/s^2].
+
+        With κ it is kept within :attr:`equivalent_range`: outside it the schedule
+        is infeasible (the solvers bound κ a below), and the model is not asked.
+        """
+        a = np.asarray(acceleration, dtype=float)
+        if self.path.acceleration_factor is None:
+            return a
+        return np.clip(self.factor(node) * a, *self.equivalent_range)
+
     def flow(self, node, acceleration, fraction) -> np.ndarray:
-        """mdot_f at node(s) ``node`` [kg/s]; the fraction is clipped to [0, 1]."""
+        """mdot_f(M, κ a, f, q) at node(s) ``node`` [kg/s]; the fraction is clipped to [0, 1]."""
         p = self.path
         return np.asarray(self.model.fuel_mass_flow(
-            p.mach[node], acceleration, np.clip(fraction, 0.0, 1.0), p.dynamic_pressure[node]),
-            dtype=float)
+            p.mach[node], self.equivalent(node, acceleration),
+            np.clip(fraction, 0.0, 1.0), p.dynamic_pressure[node]), dtype=float)
 
     def flow_gradient(self, node, acceleration, fraction) -> tuple[np.ndarray, np.ndarray]:
-        """(∂mdot/∂a [kg/m], ∂mdot/∂f [kg/s]) at node(s) ``node``."""
+        """(∂mdot/∂a [kg/m], ∂mdot/∂f [kg/s]) at node(s) ``node`` (∂/∂a includes κ)."""
+        d_a, d_f, _ = self.flow_partials(node, acceleration, fraction)
+        return d_a * self.factor(node), d_f
+
+    def flow_partials(self, node, acceleration, fraction) -> tuple[np.ndarray, ...]:
+        """Return the model's (∂mdot/∂a_eq [kg/m], ∂mdot/∂f [kg/s], ∂mdot/∂q [kg/(s Pa)]) at κ a."""
         p = self.path
         grad = self.model.fuel_mass_flow_gradient(
-            p.mach[node], acceleration, np.clip(fraction, 0.0, 1.0), p.dynamic_pressure[node])
-        return np.asarray(grad[1], dtype=float), np.asarray(grad[2], dtype=float)
+            p.mach[node], self.equivalent(node, acceleration),
+            np.clip(fraction, 0.0, 1.0), p.dynamic_pressure[node])
+        return tuple(np.asarray(grad[k], dtype=float) for k in (1, 2, 3))
 
     def envelope(self, node, fraction) -> np.ndarray:
-        """Largest trimmed acceleration at node(s) ``node`` [m/s^2] (NaN: never trims)."""
+        """Largest acceleration a at node(s) ``node``, a_max / κ [m/s^2] (NaN: never trims)."""
         p = self.path
-        return np.asarray(self.model.max_acceleration(
+        top = np.asarray(self.model.max_acceleration(
             p.mach[node], np.clip(fraction, 0.0, 1.0), p.dynamic_pressure[node]), dtype=float)
+        if self.path.acceleration_factor is None:
+            return top
+        kappa = self.factor(node)  # κ <= 0: a dive steeper than the map's accelerations
+        return np.where(kappa > 0.0, top / np.where(kappa > 0.0, kappa, 1.0), np.nan)
 
     def envelope_slope(self, node, fraction) -> np.ndarray:
         """∂(max acceleration)/∂f by a central difference within :attr:`fraction_bounds` [m/s^2]."""

@@ -25,10 +25,12 @@ the fuel flow following the fuel on board. Methods:
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from hyperascent.errors import InputError, require_in_range
+from hyperascent.errors import ConvergenceError, InputError, require_in_range
 from hyperascent.trajectory._free_dynamic_programming import (
     free_dynamic_programming_schedule,
     free_seed,
@@ -64,7 +66,8 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
                     dynamic_pressure_start: float | None = None,
                     dynamic_pressure_end: float | None = None,
                     max_flight_path_angle: float = np.radians(4.0),
-                    solver: str = "slsqp", dynamic_pressure_levels: int = 11) -> Trajectory:
+                    solver: str = "slsqp", dynamic_pressure_levels: int = 11,
+                    climb_gravity: bool = True) -> Trajectory:
     """Acceleration schedule from ``mach_start`` to ``mach_end`` at constant dynamic pressure.
 
     Parameters
@@ -125,6 +128,14 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
         q, a few dozen with free altitude) or Ipopt through CasADi on a, u (and
         q) at every node (sparse; for large n, docs/models/trajectory.md).
         ``"ipopt"`` is refused for the other methods.
+    climb_gravity : bool
+        Free altitude: take the model's fuel flow and envelope at the
+        constant-q acceleration κ a that needs the same thrust minus drag as a
+        on the path's own flight-path angle, a + g (sin γ − sin γ_q) (the map
+        was trimmed on constant-q climbs;
+        :mod:`~hyperascent.trajectory._free_gravity`). False: at a itself, as
+        if the path climbed as the constant-q one does. No effect at constant q
+        (κ = 1 there).
 
     Returns
     -------
@@ -158,13 +169,14 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
                                 min_acceleration, spacing, seed, levels,
                                 dynamic_pressure_bounds, dynamic_pressure_start,
                                 dynamic_pressure_end, max_flight_path_angle, solver,
-                                dynamic_pressure_levels)
+                                dynamic_pressure_levels, climb_gravity)
 
 
 def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fraction_start, method,
                      nodes, acceleration, starts, min_acceleration, spacing, seed, levels,
                      dynamic_pressure_bounds, dynamic_pressure_start, dynamic_pressure_end,
-                     max_flight_path_angle, solver, dynamic_pressure_levels) -> Trajectory:
+                     max_flight_path_angle, solver, dynamic_pressure_levels,
+                     climb_gravity=True) -> Trajectory:
     """:func:`optimize_ascent` without the BLAS thread limit (same arguments, in order)."""
     if method not in METHODS:
         raise InputError("method", method, "one of " + ", ".join(repr(m) for m in METHODS))
@@ -190,10 +202,19 @@ def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fractio
             model, mach_start, mach_end, fuel_fraction_start, nodes, min_acceleration,
             dynamic_pressure_bounds, dynamic_pressure_start, dynamic_pressure_end,
             max_flight_path_angle)
+        if not isinstance(climb_gravity, bool | np.bool_):
+            raise InputError("climb_gravity", climb_gravity, "True or False")
+        problem = replace(problem, climb_gravity=bool(climb_gravity))
         if method == "dynamic_programming":
             pressures = checked_count("dynamic_pressure_levels", dynamic_pressure_levels, 2)
             a, q, message = free_dynamic_programming_schedule(problem, q_low, q_high, angle,
                                                               levels, pressures)
+            if problem.climb_gravity:
+                # the grid's κ is each node's incoming segment's; the schedule is put on the
+                # envelope of the nodes' own κ (both segments) that the fuel is reported with
+                finished = finish_free_start(problem, a, q, q_low, q_high, float(np.sin(angle)))
+                if finished is not None:
+                    a, q = finished[2], finished[3]
             return build_trajectory(free_problem(problem, q), a, method=method,
                                     converged=True, message=message, free_altitude=True)
         return _free_ascent(problem, q_low, q_high, angle, count, seed, solver)
@@ -246,7 +267,12 @@ def _free_ascent(base: Problem, q_low, q_high, angle: float, count: int, seed: i
     grid_start, grid_message = free_seed(base, q_low, q_high, angle)
     starts = [grid_start]
     for q in profiles[:count - 1]:
-        starts.append((sequential_schedule(free_problem(base, q)), q))
+        try:
+            starts.append((sequential_schedule(free_problem(base, q)), q))
+        except (InputError, ConvergenceError):
+            # a q profile with a fixed end far from its middle dives so steeply into that
+            # end that the map cannot trim it (climb_gravity): not a start
+            continue
     optimiser = free_ipopt_schedule if solver == "ipopt" else free_schedule
     a, q, converged, message = optimiser(base, q_low, q_high, angle, starts)
     sine = float(np.sin(angle))

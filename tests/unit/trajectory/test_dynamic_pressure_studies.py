@@ -82,25 +82,39 @@ def test_at_50_kpa_the_vehicle_cannot_hold_one_m_s2_even_with_empty_tanks(surrog
 
 def test_free_altitude_in_the_paper_corridor_rides_its_100_kpa_bound(surrogate):
     """q within 50-100 kPa (paper §IV.D): on this 12.5 kPa grid the free path flies at
-    the upper bound, and its fuel is the constant 100 kPa's (5249.4 and 6830.5 kg).
-    On the 25 kPa grid of session 8's first map the spline across q let it dip to
-    90 kPa and save a spurious 0.47 % (docs/studies.md)."""
-    for fuel in (0.3, 0.5):
+    the upper bound, and without the climb's gravity its fuel is the constant 100 kPa's
+    (5249.4 and 6830.5 kg). With it (the default) the open first node may start higher:
+    at the same Mach number a higher start has more energy (30 % tanks: 73.9 kPa, 0.095 %
+    less fuel; 50 %: 99.6 kPa, 0.002 %); from the second node on it rides the bound. On
+    the 25 kPa grid of session 8's first map the spline across q let it dip to 90 kPa and
+    save a spurious 0.47 % (docs/studies.md)."""
+    for fuel, start, gain in ((0.3, 73.9e3, 9.5e-4), (0.5, 99.6e3, 1.9e-5)):
         constant = run(surrogate, 100e3, fuel, "direct").fuel_used
-        free = optimize_ascent(surrogate, 7.0, 10.0, "free", fuel, "direct", nodes=NODES,
-                               spacing="mach", dynamic_pressure_bounds=(50e3, 100e3))
-        assert free.fuel_used == pytest.approx(constant, rel=2e-4)
-        assert free.fuel_used <= constant * (1.0 + 1e-9)
-        q = np.asarray(free.dynamic_pressure)
-        assert np.all((q > 99e3) & (q <= 100e3 + 1e-6))
+        common = dict(nodes=NODES, spacing="mach", dynamic_pressure_bounds=(50e3, 100e3))
+        free = optimize_ascent(surrogate, 7.0, 10.0, "free", fuel, "direct", **common)
+        level = optimize_ascent(surrogate, 7.0, 10.0, "free", fuel, "direct",
+                                climb_gravity=False, **common)
+        assert level.fuel_used == pytest.approx(constant, rel=2e-4)
+        assert free.fuel_used <= level.fuel_used * (1.0 + 1e-9)
+        assert 1.0 - free.fuel_used / constant == pytest.approx(gain, rel=0.05)
+        for path in (free, level):
+            q = np.asarray(path.dynamic_pressure)
+            assert np.all(q[1:] > 99e3) and np.all(q <= 100e3 + 1e-6)
+        assert free.dynamic_pressure[0] == pytest.approx(start, abs=0.1e3)
+        assert level.dynamic_pressure[0] > 99e3
 
 
 def test_free_altitude_beats_every_constant_dynamic_pressure(surrogate):
-    """50 % tanks: 5940.0 kg free against 6830.5 (100 kPa) and 5967.4 kg (125 kPa)."""
+    """50 % tanks: 5916.9 kg free (5940.0 without the climb's gravity) against 6830.5
+    (100 kPa) and 5967.4 kg (125 kPa)."""
     constant = [run(surrogate, q, 0.5, "direct").fuel_used for q in (100e3, 112.5e3, 125e3)]
     free = optimize_ascent(surrogate, 7.0, 10.0, "free", 0.5, "direct", nodes=NODES,
                            spacing="mach", dynamic_pressure_bounds=(75e3, 125e3))
-    assert free.fuel_used == pytest.approx(5940.0, abs=0.5)
+    level = optimize_ascent(surrogate, 7.0, 10.0, "free", 0.5, "direct", nodes=NODES,
+                            spacing="mach", dynamic_pressure_bounds=(75e3, 125e3),
+                            climb_gravity=False)
+    assert free.fuel_used == pytest.approx(5916.9, abs=0.5)
+    assert level.fuel_used == pytest.approx(5940.0, abs=0.5)
     assert free.fuel_used < min(constant)
     q = np.asarray(free.dynamic_pressure)
     assert np.all((q >= 75e3 - 1e-6) & (q <= 125e3 + 1e-6))

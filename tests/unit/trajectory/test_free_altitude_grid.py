@@ -93,12 +93,14 @@ def test_with_both_ends_fixed_where_q_only_helps_the_grid_is_the_constant_q_one(
 def test_the_grid_reaches_an_interior_optimum_below_a_capped_envelope():
     """Mass-independent flow with a* = sqrt(c0 / c2) = 4 m/s^2 inside the envelope (4.5), which
     a cover of 0-5 m/s^2 caps as a surrogate's would: the grid's levels reach the envelope,
-    so it holds a* to within a level spacing and its fuel to second order."""
+    so it holds a* to within a level spacing and its fuel to second order. (Without the climb's
+    gravity: with it the optimum is κ a = a*, at an a that moves with the path's γ.)"""
     model = CoveredModel(top=4.5, acceleration_range=(0.0, 5.0))
-    traj = grid(model, levels=41)
+    traj = grid(model, levels=41, climb_gravity=False)
     spacing = (4.5 - 0.1) / 40
     assert np.all(np.abs(traj.acceleration - 4.0) <= spacing)
-    assert traj.fuel_used == pytest.approx(direct(model).fuel_used, rel=1e-3)
+    assert traj.fuel_used == pytest.approx(direct(model, climb_gravity=False).fuel_used,
+                                           rel=1e-3)
 
 
 def test_the_direct_method_keeps_its_grid_start_when_every_polish_burns_more(monkeypatch):
@@ -124,9 +126,11 @@ def test_bad_dynamic_pressure_levels_name_the_field():
         grid(pressures=1)
 
 
-def test_free_ipopt_derivatives_are_those_of_the_problem():
+@pytest.mark.parametrize("gravity", [False, True])
+def test_free_ipopt_derivatives_are_those_of_the_problem(gravity):
     """The Jacobian of the constraints and the Hessian of the Lagrangian that Ipopt is given
-    equal central differences of the constraints and of the Lagrangian's gradient."""
+    equal central differences of the constraints and of the Lagrangian's gradient (with
+    gravity: κ_i of q_i−1..q_i+1 in symbols, and the level slope's callback)."""
     ca = pytest.importorskip("casadi")
     from hyperascent.trajectory._optimize_free_ipopt import free_nlp
 
@@ -134,6 +138,7 @@ def test_free_ipopt_derivatives_are_those_of_the_problem():
     n = 7
     base, q_low, q_high, angle = checked_free(model, 7.0, 13.0, 1.0, n, None, (50e3, 100e3),
                                               None, None, np.radians(4.0))
+    base = dataclasses.replace(base, climb_gravity=gravity)
     nlp, _bounds, _q_ref, _callbacks = free_nlp(base, q_low, q_high, angle, 1000.0)
     rng = np.random.default_rng(3)
     x0 = np.concatenate([rng.uniform(2.0, 4.0, n), rng.uniform(0.6, 0.9, n),

@@ -176,22 +176,23 @@ def test_a_cubic_in_a_is_no_substitute_for_the_refined_trims(maps, retrim_errors
 
 @pytest.mark.parametrize("solver", ["slsqp", "ipopt"])
 def test_on_the_refined_lines_free_altitude_dips_only_at_mach_4_6(maps, solver):
-    """The coarse map's free path A left 100 kPa at Mach 4.5 and 5.5, where the 95 and 100 kPa
-    grid envelopes tie (docs/studies.md). Refined, 100 kPa's half-tank Mach 5.5 line reaches
-    6.5 m/s^2 and 95 kPa's does not, and the dip at Mach 5.5 is gone. Near Mach 4.5 neither
-    half-tank line rises: the grid start (free_seed) finds the basin that flies Mach 4.6 at
-    94.75 kPa, A starting at 94.8 kPa, 0.037 % below the 100 kPa optimum (q bounds 50-100 kPa,
-    the paper's), and B, held at 100 kPa at both ends, 0.011 % below it. Both solvers polish
-    it to the same fuel (1e-4 kg). Without the grid start SLSQP stopped in the next basin up
-    (A 0.026 % below, B equal to the optimum: session 18)."""
+    """Without the climb's gravity (sessions 18-19): the coarse map's free path A left
+    100 kPa at Mach 4.5 and 5.5, where the 95 and 100 kPa grid envelopes tie (docs/studies.md).
+    Refined, 100 kPa's half-tank Mach 5.5 line reaches 6.5 m/s^2 and 95 kPa's does not, and the
+    dip at Mach 5.5 is gone. Near Mach 4.5 neither half-tank line rises: the grid start
+    (free_seed) finds the basin that flies Mach 4.6 at 94.75 kPa, A starting at 94.8 kPa,
+    0.037 % below the 100 kPa optimum (q bounds 50-100 kPa, the paper's), and B, held at
+    100 kPa at both ends, 0.011 % below it. Both solvers polish it to the same fuel (1e-4 kg).
+    Without the grid start SLSQP stopped in the next basin up (A 0.026 % below, B equal to the
+    optimum: session 18). The dip flies 0.5 deg where the constant-q climb would fly 1.3:
+    test_with_the_climb_s_gravity_the_dip_is_gone_and_an_open_start_starts_high."""
     refined, _ = maps
     surrogate = Surrogate.from_map(refined)
     best = optimum(surrogate, 100e3).fuel_used
-    free = {"A": optimum(surrogate, "free", dynamic_pressure_bounds=(50e3, 100e3),
-                         solver=solver),
-            "B": optimum(surrogate, "free", dynamic_pressure_bounds=(50e3, 100e3),
-                         dynamic_pressure_start=100e3, dynamic_pressure_end=100e3,
-                         solver=solver)}
+    common = dict(dynamic_pressure_bounds=(50e3, 100e3), solver=solver, climb_gravity=False)
+    free = {"A": optimum(surrogate, "free", **common),
+            "B": optimum(surrogate, "free", dynamic_pressure_start=100e3,
+                         dynamic_pressure_end=100e3, **common)}
     for path in free.values():
         assert path.fuel_used <= best * (1 + 1e-9)
         assert path.converged
@@ -205,5 +206,42 @@ def test_on_the_refined_lines_free_altitude_dips_only_at_mach_4_6(maps, solver):
     assert free["A"].dynamic_pressure[0] == pytest.approx(94.8e3, abs=0.2e3)
 
 
-#: Free paths A and B on the refined map [kg] (26 nodes in Mach, half tanks, 50-100 kPa).
+@pytest.mark.parametrize("solver", ["slsqp", "ipopt"])
+def test_with_the_climb_s_gravity_the_dip_is_gone_and_an_open_start_starts_high(maps, solver):
+    """With the map's fuel flow taken at the acceleration of the path's own γ (the default):
+
+    - B (100 kPa at both ends) is the 100 kPa optimum (to 1e-6): the dip to 94.75 kPa climbed
+      at 0.5 deg where the constant-q climb flies 1.3 deg, so gravity took less of the thrust
+      there, a saving the surrogate credited without the climb it costs elsewhere; the full
+      trim at the path's own γ agrees with the corrected surrogate to 0.2 % and with the
+      uncorrected one to 2.4 % (docs/models/trajectory.md).
+    - A (ends free) starts at 50 kPa, 4.4 km higher than at 100 kPa, descends at the 4 deg
+      bound and is at 100 kPa from Mach 5.0 on: 1851.33 kg, 2.2 % below the 100 kPa optimum.
+      Its start has 54.7 kJ/kg more energy, worth 77 kg at that optimum's 1.41 kg per kJ/kg:
+      a Mach-to-Mach ascent with a free start altitude is not at equal energy.
+    Both solvers give the same optimum (1e-3 kg)."""
+    refined, _ = maps
+    surrogate = Surrogate.from_map(refined)
+    best = optimum(surrogate, 100e3).fuel_used
+    common = dict(dynamic_pressure_bounds=(50e3, 100e3), solver=solver)
+    a = optimum(surrogate, "free", **common)
+    b = optimum(surrogate, "free", dynamic_pressure_start=100e3, dynamic_pressure_end=100e3,
+                **common)
+    assert b.fuel_used <= best * (1 + 1e-9)
+    assert b.fuel_used == pytest.approx(best, rel=1e-6)
+    assert np.all(np.asarray(b.dynamic_pressure) > 99.8e3)
+    assert a.fuel_used == pytest.approx(FREE_REFINED_GRAVITY, abs=1e-3)
+    assert a.dynamic_pressure[0] == pytest.approx(50e3, rel=1e-9)
+    assert np.all(np.asarray(a.dynamic_pressure)[5:] > 100e3 - 1.0)
+    gamma = np.degrees(np.asarray(a.flight_path_angle))
+    assert np.all(gamma[:4] < -3.9) and np.all(np.abs(gamma) <= 4.0 + 1e-6)
+    assert a.converged and b.converged
+
+
+#: Free path A on the refined map with the climb's gravity [kg] (26 nodes in Mach, half tanks).
+FREE_REFINED_GRAVITY = 1851.3265
+
+
+#: Free paths A and B on the refined map without the climb's gravity [kg] (26 nodes in Mach,
+#: half tanks, 50-100 kPa).
 FREE_REFINED = {"A": 1891.9322, "B": 1892.4174}

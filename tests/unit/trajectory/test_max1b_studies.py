@@ -171,11 +171,14 @@ def test_free_altitude_rides_the_100_kpa_bound_but_at_two_grid_mach_numbers(surr
     grid acceleration with half tanks (3 and 6 m/s^2) and 95 kPa burns 1-2 % less at it, a
     gain well inside the grid envelope's bias (-1.5 to +0.5 % on the optima, docs/studies.md).
     Without the 95 kPa line both rode the bound at every node (1883.46 kg, sessions 16-17).
+    All this without the climb's gravity (climb_gravity=False, sessions 13-19); with it,
+    test_with_the_climb_s_gravity_an_open_start_descends_from_50_kpa.
     """
     best = direct[100e3].fuel_used
-    a = run(surrogate, "free", "direct", dynamic_pressure_bounds=(50e3, 100e3))
+    a = run(surrogate, "free", "direct", dynamic_pressure_bounds=(50e3, 100e3),
+            climb_gravity=False)
     b = run(surrogate, "free", "direct", dynamic_pressure_bounds=(50e3, 100e3),
-            dynamic_pressure_start=100e3, dynamic_pressure_end=100e3)
+            dynamic_pressure_start=100e3, dynamic_pressure_end=100e3, climb_gravity=False)
     for path, off_bound in ((a, 2), (b, 1)):
         assert path.fuel_used == pytest.approx(best, rel=5e-4)
         assert path.fuel_used <= best * (1 + 1e-9)  # free altitude is never worse
@@ -188,6 +191,27 @@ def test_free_altitude_rides_the_100_kpa_bound_but_at_two_grid_mach_numbers(surr
     assert a.fuel_used < b.fuel_used < best
     assert b.dynamic_pressure[0] == pytest.approx(100e3)
     assert b.dynamic_pressure[-1] == pytest.approx(100e3)
+
+
+def test_with_the_climb_s_gravity_an_open_start_descends_from_50_kpa(surrogate, direct):
+    """The map's fuel flow at the acceleration of the path's own γ (the default): A starts at
+    50 kPa (a higher start at Mach 4.5 has more energy), descends and rides 100 kPa from
+    Mach 5.0 on (but at Mach 5.5-5.6, 89.5 kPa), about 1.7 % below the 100 kPa optimum
+    (SLSQP 1852.28 kg; Ipopt stops at 1856.27 kg on this kinked surrogate,
+    docs/models/trajectory.md); B, held at 100 kPa at both ends, is within 0.03 % of that
+    optimum (1883.30 against 1883.46 kg)."""
+    best = direct[100e3].fuel_used
+    a = run(surrogate, "free", "direct", dynamic_pressure_bounds=(50e3, 100e3))
+    b = run(surrogate, "free", "direct", dynamic_pressure_bounds=(50e3, 100e3),
+            dynamic_pressure_start=100e3, dynamic_pressure_end=100e3)
+    assert a.fuel_used == pytest.approx(1852.28, abs=0.01)
+    assert b.fuel_used == pytest.approx(best, rel=3e-4) and b.fuel_used <= best * (1 + 1e-9)
+    assert a.dynamic_pressure[0] == pytest.approx(50e3, rel=1e-9)
+    later = np.asarray(a.dynamic_pressure)[5:] < 100e3 - 1.0  # but at Mach 5.5, where the
+    dip = np.asarray(a.mach)[5:][later]  # 95 and 100 kPa lines tie, and 5.6
+    assert dip.size <= 2 and np.all((dip > 5.45) & (dip < 5.65))
+    for path in (a, b):
+        assert np.all(np.abs(path.flight_path_angle) <= np.radians(4.0) + 1e-9)
 
 
 @pytest.mark.slow

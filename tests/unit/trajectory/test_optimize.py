@@ -287,17 +287,30 @@ def free(model, nodes=9, **kw):
     return optimize_ascent(model, 7.0, 13.0, "free", 1.0, "direct", nodes=nodes, starts=3, **kw)
 
 
-def test_free_altitude_gradient_is_the_derivative_of_the_fuel():
-    from hyperascent.trajectory._optimize_free import _q_slopes, _sensitivity, free_path
+@pytest.mark.parametrize("gravity", [False, True])
+def test_free_altitude_gradient_is_the_derivative_of_the_fuel(gravity):
+    """With gravity node i's flow also moves with q_i−1 and q_i+1 (through κ_i)."""
+    from hyperascent.trajectory._optimize_free import (
+        _factor_jacobian,
+        _q_slopes,
+        _sensitivity,
+        free_path,
+    )
     from hyperascent.trajectory._optimize_problem import Problem
 
-    mach, q, a = np.linspace(7, 13, 7), np.linspace(60e3, 90e3, 7), np.linspace(2, 4, 7)
+    mach, a = np.linspace(7, 13, 7), np.linspace(2, 4, 7)
+    q = np.array([60e3, 72e3, 66e3, 80e3, 75e3, 88e3, 90e3])  # up and down: κ away from 1
+
+    def problem_at(q):
+        return Problem(CROSSING, free_path(mach, q, gravity), 1.0, 0.1, climb_gravity=gravity)
 
     def burnt(a, q):
-        return Problem(CROSSING, free_path(mach, q), 1.0, 0.1).fuel_profile(a).burnt
+        return problem_at(q).fuel_profile(a).burnt
 
-    problem = Problem(CROSSING, free_path(mach, q), 1.0, 0.1)
-    sens = _sensitivity(problem, a, problem.fuel_profile(a), _q_slopes(mach, q)[0])
+    problem = problem_at(q)
+    speed_slope, _, up, down = _q_slopes(mach, q)
+    factor = _factor_jacobian(problem.path, up, down) if gravity else None
+    sens = _sensitivity(problem, a, problem.fuel_profile(a), speed_slope, factor)
     by_a = np.array([(burnt(a + 1e-6 * e, q) - burnt(a - 1e-6 * e, q)) / 2e-6
                      for e in np.eye(7)]).T
     by_q = np.array([(burnt(a, q + e) - burnt(a, q - e)) / 2.0 for e in np.eye(7)]).T
@@ -339,10 +352,18 @@ def test_free_altitude_beats_every_constant_q_within_its_constraints(angle_deg, 
     assert_consistent_free(traj, CROSSING)
 
 
-def assert_consistent_free(traj, model):
+def assert_consistent_free(traj, model, gravity=True):
+    """The path's flow is the model's at κ a, κ recomputed from the path's nodes."""
+    from hyperascent.trajectory._optimize_free import free_path
+
+    kappa = free_path(traj.mach, traj.dynamic_pressure, gravity).acceleration_factor
+    kappa = 1.0 if kappa is None else kappa
     assert np.all(traj.acceleration <= traj.max_acceleration + 1e-9)
+    assert np.all(kappa * traj.acceleration <= model.max_acceleration(
+        traj.mach, traj.fuel_fraction, traj.dynamic_pressure) * (1 + 1e-9))
     np.testing.assert_allclose(traj.fuel_mass_flow, model.fuel_mass_flow(
-        traj.mach, traj.acceleration, traj.fuel_fraction, traj.dynamic_pressure), rtol=1e-9)
+        traj.mach, kappa * traj.acceleration, traj.fuel_fraction, traj.dynamic_pressure),
+        rtol=1e-9)
     assert traj.fuel_used == pytest.approx(
         fuel_used(traj.speed, traj.acceleration, traj.fuel_mass_flow), rel=1e-12)
     assert np.all(np.diff(traj.speed) > 0.0)
