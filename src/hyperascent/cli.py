@@ -388,12 +388,18 @@ def _command_trim(args: argparse.Namespace) -> None:
     FlightCondition.from_dynamic_pressure(mach=args.mach, dynamic_pressure=args.q_kpa * 1e3)
     require_in_range("acceleration", args.accel, unit="m/s^2")
     vehicle.mass_properties(args.fuel)
+    angle = {}
+    if args.gamma_deg is not None:
+        angle["flight_path_angle"] = float(np.radians(require_in_range(
+            "--gamma-deg", args.gamma_deg, -90.0, 90.0, low_inclusive=False,
+            high_inclusive=False, unit="deg")))
     if not args.json:
+        climb = "" if args.gamma_deg is None else f", gamma = {args.gamma_deg:g} deg"
         print(f"trimming {vehicle.name} at Mach {args.mach:g}, q = {args.q_kpa:g} kPa, "
-              f"a = {args.accel:g} m/s^2, fuel {args.fuel:g} ...", flush=True)
+              f"a = {args.accel:g} m/s^2{climb}, fuel {args.fuel:g} ...", flush=True)
     result = trim(vehicle, mach=args.mach, dynamic_pressure=args.q_kpa * 1e3,
                   acceleration=args.accel, fuel_fraction=args.fuel,
-                  force_settings=ForceSettings(engine_mode=args.engine_mode))
+                  force_settings=ForceSettings(engine_mode=args.engine_mode), **angle)
     payload = _trim_payload(result)
     if args.json:
         _print_json(payload)
@@ -477,6 +483,9 @@ def build_parser() -> argparse.ArgumentParser:
                              help="acceleration dV/dt [m/s^2] (default 0)")
     trim_parser.add_argument("--fuel", type=float, default=1.0,
                              help="fuel fraction on board, 0 (empty) to 1 (full) (default 1)")
+    trim_parser.add_argument("--gamma-deg", type=float, default=None,
+                             help="flight-path angle [deg] (default: the constant-q climb's "
+                                  "at this acceleration, Eq. 11)")
     trim_parser.add_argument("--engine-mode", choices=("auto", "scram"), default="auto",
                              help="auto: scram, else ram or unstart; scram: supersonic "
                                   "combustion only (default auto)")

@@ -97,6 +97,9 @@ def _checked(args) -> dict:
             raise OptimizeCommandError(f"{option} {value:g}: only with --q-kpa free")
         if value is not None and not (math.isfinite(value) and value > 0.0):
             raise OptimizeCommandError(f"{option} {value:g}: a dynamic pressure > 0 kPa")
+    if args.no_climb_gravity and q != "free":
+        raise OptimizeCommandError("--no-climb-gravity: only with --q-kpa free (at a constant "
+                                   "q the path climbs as the map's trims did)")
     return {"mach": _mach_range(args.mach), "accelerations": _float_list("--accel", args.accel),
             "q": q, "q_bounds": _q_bounds(args.q_bounds),
             "convergence": _node_counts(args.convergence)}
@@ -144,10 +147,11 @@ def _failed_row(name, nodes, error) -> dict:
             "nodes": nodes, "message": f"not flyable: {error}"}
 
 
-def _free_ends(args) -> dict:
-    """``--q-start``, ``--q-end`` as optimize_ascent's fixed-end arguments [Pa] (None: free)."""
+def _free_options(args) -> dict:
+    """``--q-start``, ``--q-end`` [Pa] (None: free) and ``--no-climb-gravity`` as arguments."""
     return {"dynamic_pressure_start": None if args.q_start is None else args.q_start * 1e3,
-            "dynamic_pressure_end": None if args.q_end is None else args.q_end * 1e3}
+            "dynamic_pressure_end": None if args.q_end is None else args.q_end * 1e3,
+            "climb_gravity": not args.no_climb_gravity}
 
 
 def _free_bounds(surrogate, bounds) -> tuple[float, float]:
@@ -163,7 +167,7 @@ def _free_altitude_runs(surrogate, mach_start, mach_end, args, bounds):
     """
     from hyperascent.report.html import run_free_altitude
 
-    ends = _free_ends(args)
+    ends = _free_options(args)
     best, runs, message = run_free_altitude(surrogate, mach=(mach_start, mach_end),
                                             fuel_fraction_start=args.fuel, nodes=args.nodes,
                                             bounds=bounds, solver=args.solver,
@@ -179,6 +183,7 @@ def _free_altitude_runs(surrogate, mach_start, mach_end, args, bounds):
     fixed = "".join(f", {name} {value / 1e3:g} kPa" for name, value in
                     (("start", ends["dynamic_pressure_start"]),
                      ("end", ends["dynamic_pressure_end"])) if value is not None)
+    fixed += "" if ends["climb_gravity"] else ", without climb gravity"
     row = _row(f"free altitude, q in {low / 1e3:g}-{high / 1e3:g} kPa{fixed}", best)
     row["dynamic_pressure_kpa"] = [float(v) / 1e3 for v in best.dynamic_pressure]
     rows.append(row)
@@ -260,7 +265,7 @@ def _node_study(surrogate, mach_start, mach_end, q, args, method, counts, accele
     if method == "direct":
         extra["solver"], extra["starts"] = args.solver, args.starts
     if q == "free":
-        extra.update(_free_ends(args), dynamic_pressure_bounds=_free_bounds(surrogate, bounds))
+        extra.update(_free_options(args), dynamic_pressure_bounds=_free_bounds(surrogate, bounds))
     study = node_convergence(surrogate, mach_start, mach_end, q, args.fuel, method,
                              nodes=counts, **extra)
     return {"method": method, "nodes": [int(n) for n in study.nodes],
@@ -370,6 +375,10 @@ def add_optimize_parser(subparsers, parser_class=None) -> argparse.ArgumentParse
     parser.add_argument("--starts", type=int, default=8,
                         help="starts of the direct method (default 8; with --q-kpa free the "
                              "first is the dynamic-programming grid's optimum)")
+    parser.add_argument("--no-climb-gravity", action="store_true",
+                        help="with --q-kpa free: take the map's fuel flow at a itself, not at "
+                             "the constant-q acceleration with the same thrust on the path's "
+                             "own flight-path angle, a + g (sin gamma - sin gamma_q)")
     parser.add_argument("--convergence", metavar="N1,N2,...",
                         help="also optimise the first method at these node counts and print "
                         "the change, the observed order and Richardson's error estimate "

@@ -135,13 +135,14 @@ BAD_VALUES = {
     "--er-max": ["0"],
     "--tolerance": ["0"],
     "--refine-envelope": ["5", "-1"],
+    "--gamma-deg": ["95"],
 }
 #: Reversed ranges of the map axes (START:STOP:NUM with START > STOP).
 REVERSED_AXES = {"--mach": "13:7:7", "--accel": "6:0:7", "--fuel": "1:0:3", "--q-kpa": "100:50:2"}
 #: Options that take something other than a number (files, names, choices) or nothing.
 NOT_NUMERIC = {"--vehicle", "--stl", "--figures", "--format", "--output", "--store", "--out",
                "--scheduler", "--line", "--json", "--no-warm-start", "--version",
-               "--map", "--surrogate", "--method", "--scram-only", "--point",
+               "--map", "--surrogate", "--method", "--scram-only", "--point", "--no-climb-gravity",
                "--engine-mode", "--stop-at-limit", "--figure", "--seed-from", "--list",
                "--solver"}
 

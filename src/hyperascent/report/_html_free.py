@@ -28,7 +28,7 @@ FREE_BOUNDS = (50e3, 100e3)
 def run_free_altitude(surrogate, *, mach, fuel_fraction_start: float, nodes: int,
                       bounds=FREE_BOUNDS, dynamic_pressure_start: float | None = None,
                       dynamic_pressure_end: float | None = None, constant: bool = True,
-                      solver: str = "slsqp", starts: int = 8):
+                      solver: str = "slsqp", starts: int = 8, climb_gravity: bool = True):
     """Return (free path or None, constant-q direct runs, message) of a study.
 
     Parameters
@@ -52,6 +52,9 @@ def run_free_altitude(surrogate, *, mach, fuel_fraction_start: float, nodes: int
         Solver of every direct run (:func:`~hyperascent.trajectory.optimize.optimize_ascent`).
     starts : int
         Starts of every direct run (the free path's first is the grid optimum).
+    climb_gravity : bool
+        The free path's model at the acceleration of its own γ
+        (:func:`~hyperascent.trajectory.optimize.optimize_ascent`).
 
     Returns
     -------
@@ -93,7 +96,7 @@ def run_free_altitude(surrogate, *, mach, fuel_fraction_start: float, nodes: int
                                      nodes=nodes, dynamic_pressure_bounds=(low, high),
                                      dynamic_pressure_start=dynamic_pressure_start,
                                      dynamic_pressure_end=dynamic_pressure_end, solver=solver,
-                                     starts=starts)
+                                     starts=starts, climb_gravity=climb_gravity)
     except HyperAscentError as error:
         return None, runs, f"The free-altitude optimiser could not fly this ascent: {error}"
     return trajectory, runs, ""

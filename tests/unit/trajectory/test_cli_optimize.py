@@ -182,12 +182,26 @@ def test_free_altitude_human_output_lists_q_at_the_nodes(multi_q_map_file, capsy
     assert "free-altitude q at the nodes [kPa]:" in out
 
 
+def test_no_climb_gravity_takes_the_map_at_a_itself(multi_q_map_file, capsys):
+    """The closed-form flow does not depend on q: with the climb's gravity the open start goes
+    high and the free path burns less than without it (the start's height is credited too),
+    and the row says which it is."""
+    common = ("--map", str(multi_q_map_file), "--q-kpa", "free", "--nodes", "9", "--fuel", "0.5",
+              "--method", "direct")
+    with_gravity = run_json(capsys, *common)["results"][-1]
+    without = run_json(capsys, *common, "--no-climb-gravity")["results"][-1]
+    assert without["method"].endswith(", without climb gravity")
+    assert not with_gravity["method"].endswith("gravity")
+    assert with_gravity["fuel_used_kg"] < without["fuel_used_kg"]
+
+
 @pytest.mark.parametrize(("args", "words"), [
     (["--q-kpa", "high"], ["--q-kpa high", "or free"]),
     (["--q-kpa", "-5"], ["--q-kpa -5", "> 0 kPa"]),
     (["--q-kpa", "free", "--q-bounds", "100:50"], ["--q-bounds 100:50", "LOW < HIGH"]),
     (["--q-kpa", "free", "--method", "sequential"], ["--method sequential", "direct"]),
     (["--starts", "0"], ["--starts 0", "at least 1"]),
+    (["--q-kpa", "100", "--no-climb-gravity"], ["--no-climb-gravity", "--q-kpa free"]),
 ])
 def test_bad_free_altitude_options_are_named(args, words, capsys, tmp_path):
     status = cli.main(["optimize", "--map", str(tmp_path / "none.nc"), *args])
