@@ -14,12 +14,12 @@ gives). A transition (i−1, s') -> (i, s) joins the nodes (V, h) of the two
 states' q and solves Eq. (15)'s implicit trapezoid.
 
 The flight-path angle of Eq. (10), sin γ = a (dh/dV) / V, is bounded on each
-segment's slope (h_i − h_i−1)/(V_i − V_i−1) at both of its ends. The direct
-method bounds it on :func:`numpy.gradient`'s slope, which at an inner node is
-a positive-weighted mean of the two segments' slopes (and at an end node that
-end's segment slope), so every schedule found here is feasible for the direct
-method: the grid's optimum is an upper bound on the direct method's, and a
-start from which a local solver cannot fall into a worse basin than this grid's.
+segment's slope (h_i − h_i−1)/(V_i − V_i−1) at both of its ends, as the direct
+method bounds it (since session 20; before, on :func:`numpy.gradient`'s node
+slope, which these bounds imply), so every schedule found here meets the
+direct method's |γ| rows: the grid's optimum is an upper bound on the direct
+method's (without the climb's gravity, below, exactly), and a start from which
+a local solver cannot fall into a worse basin than this grid's.
 
 With ``climb_gravity`` the model is taken at κ a
 (:mod:`~hyperascent.trajectory._free_gravity`), κ from the slopes of the

@@ -6,11 +6,16 @@ h_i = h(q_i, M_i); the fuel is Eq. (15) over the V_i the altitudes give:
 
     minimise    u_n(a, q)
     subject to  a_min <= a_i <= a_max(M_i, f_i, q_i),   q_low <= q_i <= q_high,
-                |a_i (dh/dV)_i| <= V_i sin γ_max        (Eq. 10, |γ| <= γ_max),
+                |a_e σ_i| <= V_e sin γ_max,  e = i−1, i  (Eq. 10, |γ| <= γ_max),
                 V_i+1 > V_i,   q_1, q_n fixed or free.
 
-dh/dV is the second-order finite difference of the nodes' (V_i, h_i)
-(:func:`numpy.gradient`). With ``climb_gravity`` (the default of
+σ_i = (h_i − h_i−1) / (V_i − V_i−1) is segment i's slope: |γ| is bounded on
+every segment at both of its ends (which implies the bound on the reported
+node γ, :func:`numpy.gradient`'s slope, a positive-weighted mean of a node's
+two segments' slopes). A bound on the node slopes alone would let every other
+segment be steeper (a zigzag :func:`numpy.gradient` does not see; with the
+climb's gravity the descent of MAX-1B's path A flew segments at −7°
+between nodes at −4°, session 20). With ``climb_gravity`` (the default of
 :func:`~hyperascent.trajectory.optimize.optimize_ascent`) the flow and the
 envelope are the model's at κ_i a_i, the constant-q acceleration with the same
 thrust minus drag as a_i on the path's own γ
@@ -32,8 +37,14 @@ from hyperascent.trajectory._free_gravity import gravity_factor, level_slope
 from hyperascent.trajectory._optimize_path import Path, _density_log_slope
 from hyperascent.trajectory._optimize_problem import Problem
 
-__all__ = ["best_free_start", "finish_free_start", "free_path", "free_problem",
-           "free_schedule"]
+__all__ = [
+    "best_free_start",
+    "finish_free_start",
+    "free_path",
+    "free_problem",
+    "free_schedule",
+    "segment_climb_violated",
+]
 
 _Q_STEP = 1e-6  # relative step of the central differences in q
 
@@ -104,6 +115,48 @@ def _factor_jacobian(path: Path, up: Path, down: Path) -> np.ndarray:
         jacobian[:, j] = (sides[0] - sides[1]) / (up.dynamic_pressure[j]
                                                   - down.dynamic_pressure[j])
     return jacobian
+
+
+def _climb_rows(speed, altitude, a, sine: float) -> list[np.ndarray]:
+    """|γ| <= γ_max on every segment at both of its ends, Eq. (10), as rows >= 0.
+
+    σ_i = (h_i − h_i−1) / (V_i − V_i−1) is segment i's slope; the rows are
+    V_e sin γ_max ∓ a_e σ_i at its start e = i−1 and at its end e = i, each (n − 1,).
+    They imply the bound on :func:`numpy.gradient`'s node slope (inside a
+    positive-weighted mean of two segments' slopes; at an end that end's segment's).
+    """
+    slope = np.diff(altitude) / np.diff(speed)
+    start, end = a[:-1] * slope, a[1:] * slope
+    return [speed[:-1] * sine - start, speed[:-1] * sine + start,
+            speed[1:] * sine - end, speed[1:] * sine + end]
+
+
+def _climb_jacobian(path: Path, a, speed_slope, height_slope, sine: float
+                    ) -> list[np.ndarray]:
+    """∂(rows of :func:`_climb_rows`)/∂(a, q), each (n − 1, 2n) [q columns per Pa]."""
+    n = a.size
+    step, rise = np.diff(path.speed), np.diff(path.altitude)
+    slope = rise / step
+    # ∂σ_i/∂q_i−1 and ∂σ_i/∂q_i from dh/dq and dV/dq of the segment's two nodes
+    by_start = (-height_slope[:-1] * step + rise * speed_slope[:-1]) / step**2
+    by_end = (height_slope[1:] * step - rise * speed_slope[1:]) / step**2
+    segments = np.arange(n - 1)
+    blocks = []
+    for node in (segments, segments + 1):  # the rows at each segment's start, then end
+        for sign in (-1.0, 1.0):
+            block = np.zeros((n - 1, 2 * n))
+            block[segments, node] = sign * slope
+            block[segments, n + node] += speed_slope[node] * sine
+            block[segments, n + segments] += sign * a[node] * by_start
+            block[segments, n + segments + 1] += sign * a[node] * by_end
+            blocks.append(block)
+    return blocks
+
+
+def segment_climb_violated(path: Path, a, sine: float) -> bool:
+    """Whether |γ| exceeds γ_max (``sine`` = sin γ_max) at either end of some segment."""
+    return bool(min(np.min(row) for row in _climb_rows(path.speed, path.altitude, a, sine))
+                < -1e-6 * sine * float(np.max(path.speed)))
 
 
 def _sensitivity(problem: Problem, a, profile, speed_slope, factor_jacobian=None
@@ -187,15 +240,11 @@ def free_schedule(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angl
                          kq=factor_jacobian)
         return cache
 
-    def slope(speed, altitude):
-        return np.gradient(altitude, speed)
-
     def constraints(x):
         c = at(x)
         p, a = c["problem"].path, c["a"]
         envelope = c["problem"].envelope(np.arange(n), c["profile"].fraction) - a
-        climb = a * slope(p.speed, p.altitude)
-        rows = [envelope, p.speed * sine - climb, p.speed * sine + climb,
+        rows = [envelope, *_climb_rows(p.speed, p.altitude, a, sine),
                 np.diff(p.speed) - 1e-6 * (p.speed[-1] - p.speed[0])]
         if base.climb_gravity:  # κ a within the model's accelerations
             rows.append(c["problem"].factor(np.arange(n)) * a - floor)
@@ -218,23 +267,10 @@ def free_schedule(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angl
         if c["kq"] is not None:  # envelope a_max / κ_i: −(a_max / κ_i²) ∂κ_i/∂q_j
             top = np.nan_to_num(problem.envelope(nodes, fraction))
             env[:, n:] -= (top / kappa)[:, None] * c["kq"]
-        s0 = slope(p.speed, p.altitude)
-        d_climb_q = np.empty((n, n))
-        for j in range(n):
-            v, h = p.speed.copy(), p.altitude.copy()
-            v[j], h[j] = c["up"].speed[j], c["up"].altitude[j]
-            plus = slope(v, h)
-            v[j], h[j] = c["down"].speed[j], c["down"].altitude[j]
-            d_climb_q[:, j] = a * (plus - slope(v, h)) / (c["up"].dynamic_pressure[j]
-                                                          - c["down"].dynamic_pressure[j])
-        speed_q = np.diag(c["vq"]) * sine
-        climb_a = np.diag(s0)
-        upper = np.hstack([-climb_a, speed_q - d_climb_q])
-        lower = np.hstack([climb_a, speed_q + d_climb_q])
         order = np.zeros((n - 1, 2 * n))
         order[:, n + 1:] += np.diag(c["vq"][1:])
         order[:, n:-1] -= np.diag(c["vq"][:-1])
-        rows = [env, upper, lower, order]
+        rows = [env, *_climb_jacobian(p, a, c["vq"], c["hq"], sine), order]
         if c["kq"] is not None:
             rows.append(np.hstack([np.diag(kappa), a[:, None] * c["kq"]]))
         jac = np.vstack(rows)
@@ -286,9 +322,7 @@ def finish_free_start(base: Problem, acceleration: np.ndarray, dynamic_pressure:
         return None
     a = problem.follow_envelope(acceleration, problem.min_acceleration)
     used = float(problem.fuel_profile(a).burnt[-1])
-    angle = np.abs(a * np.gradient(problem.path.altitude, problem.path.speed)
-                   / problem.path.speed)
-    return not bool(np.all(angle <= sine * (1 + 1e-6))), used, a, q
+    return segment_climb_violated(problem.path, a, sine), used, a, q
 
 
 def best_free_start(solver: str, count: int, results: list, failure) -> tuple:

@@ -9,12 +9,13 @@ altitude of a node follow from its q alone, V_i = M_i c(h_i), h_i = h(q_i, M_i)
     minimise    w_n
     subject to  U (w_i − w_i−1) − ½ (V_i − V_i−1)(mdot_i−1 / a_i−1 + mdot_i / a_i) = 0
                 a_max(M_i, f_i, q_i) − a_i >= 0,   f_i = f_1 − U w_i / C
-                V_i sin γ_max ∓ a_i (dh/dV)_i >= 0                 (Eq. 10, |γ| <= γ_max)
+                V_e sin γ_max ∓ a_e σ_i >= 0,  e = i−1, i          (Eq. 10, |γ| <= γ_max)
                 V_i+1 − V_i >= 1e-6 (V_n − V_1)
                 a_min <= a_i <= a_box,i,   q_low,i <= q_i <= q_high,i,   w_1 = 0
 
-(dh/dV)_i is :func:`numpy.gradient`'s second-order difference of the nodes'
-(V, h), written in CasADi symbols so that its derivatives are exact. With
+σ_i = (h_i − h_i−1) / (V_i − V_i−1) is segment i's slope, bounded at both of its
+ends as in :mod:`~hyperascent.trajectory._optimize_free`, in CasADi symbols so
+that its derivatives are exact. With
 ``climb_gravity`` the model is taken at a_eq,i = κ_i a_i and the envelope row
 is a_max − κ_i a_i, κ_i = (V_i + g_i s_i) / (V_i + g_i s_q,i)
 (:mod:`~hyperascent.trajectory._free_gravity`) in symbols too, with s the
@@ -149,18 +150,6 @@ class _FreeNodeFunctions:
         return second_partials(self.level_partials, [x], [(self.x_low, self.x_high)])
 
 
-def _slope(ca, speed, altitude, n: int):
-    """dh/dV at the nodes as :func:`numpy.gradient` (second order inside, first at the ends)."""
-    first = (altitude[1] - altitude[0]) / (speed[1] - speed[0])
-    last = (altitude[n - 1] - altitude[n - 2]) / (speed[n - 1] - speed[n - 2])
-    if n == 2:
-        return ca.vertcat(first, last)
-    back, ahead = speed[1:-1] - speed[:-2], speed[2:] - speed[1:-1]
-    inside = (altitude[2:] * back**2 - altitude[:-2] * ahead**2
-              + altitude[1:-1] * (ahead**2 - back**2)) / (back * ahead * (back + ahead))
-    return ca.vertcat(first, inside, last)
-
-
 def _chord(ca, speed, altitude, n: int):
     """dh/dV at the nodes as :func:`~hyperascent.trajectory._free_gravity.node_slope`."""
     first = (altitude[1] - altitude[0]) / (speed[1] - speed[0])
@@ -277,7 +266,6 @@ def free_nlp(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angle: fl
     a, x, w = (ca.MX.sym(name, n) for name in ("a", "x", "w"))
     fraction = f_start - scale * w / capacity
     speed, altitude = model["path"](x)
-    slope = _slope(ca, speed, altitude, n)
     equivalent = a
     if base.climb_gravity:
         g = gravity(altitude)
@@ -287,9 +275,12 @@ def free_nlp(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angle: fl
     trapezoid = w[1:] - w[:-1] - 0.5 * (speed[1:] - speed[:-1]) * (rate[:-1] + rate[1:]) / scale
     margin = model["envelope"](equivalent, fraction, x) - equivalent
     sine = float(np.sin(max_angle))
-    climb = a * slope
+    segment = (altitude[1:] - altitude[:-1]) / (speed[1:] - speed[:-1])
+    start, end = a[:-1] * segment, a[1:] * segment
+    climb = [speed[:-1] * sine - start, speed[:-1] * sine + start, speed[1:] * sine - end,
+             speed[1:] * sine + end]
     order = speed[1:] - speed[:-1] - 1e-6 * (speed[n - 1] - speed[0])
-    rows = [trapezoid, margin, speed * sine - climb, speed * sine + climb, order]
+    rows = [trapezoid, margin, *climb, order]
     if base.climb_gravity:  # κ a within the model's accelerations
         rows.append(equivalent - base.equivalent_range[0])
     nlp = {"x": ca.vertcat(a, x, w), "f": w[-1], "g": ca.vertcat(*rows)}
@@ -299,7 +290,7 @@ def free_nlp(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angle: fl
     w_low[0] = w_high[0] = 0.0
     lbx = np.concatenate([np.full(n, base.acceleration_floor), q_low / q_ref, w_low])
     ubx = np.concatenate([base.acceleration_box((q_low, q_high)), q_high / q_ref, w_high])
-    inequalities = 5 * n - 1 if base.climb_gravity else 4 * n - 1
+    inequalities = n + 5 * (n - 1) + (n if base.climb_gravity else 0)
     lbg = np.zeros(n - 1 + inequalities)
     ubg = np.concatenate([np.zeros(n - 1), np.full(inequalities, np.inf)])
     callbacks = list(model.values())  # CasADi keeps no reference: the caller must

@@ -185,7 +185,7 @@ def test_on_the_refined_lines_free_altitude_dips_only_at_mach_4_6(maps, solver):
     100 kPa at both ends, 0.011 % below it. Both solvers polish it to the same fuel (1e-4 kg).
     Without the grid start SLSQP stopped in the next basin up (A 0.026 % below, B equal to the
     optimum: session 18). The dip flies 0.5 deg where the constant-q climb would fly 1.3:
-    test_with_the_climb_s_gravity_the_dip_is_gone_and_an_open_start_starts_high."""
+    test_with_the_climb_s_gravity_the_dip_shrinks_and_an_open_start_starts_high."""
     refined, _ = maps
     surrogate = Surrogate.from_map(refined)
     best = optimum(surrogate, 100e3).fuel_used
@@ -207,19 +207,23 @@ def test_on_the_refined_lines_free_altitude_dips_only_at_mach_4_6(maps, solver):
 
 
 @pytest.mark.parametrize("solver", ["slsqp", "ipopt"])
-def test_with_the_climb_s_gravity_the_dip_is_gone_and_an_open_start_starts_high(maps, solver):
+def test_with_the_climb_s_gravity_the_dip_shrinks_and_an_open_start_starts_high(maps, solver):
     """With the map's fuel flow taken at the acceleration of the path's own γ (the default):
 
-    - B (100 kPa at both ends) is the 100 kPa optimum (to 1e-6): the dip to 94.75 kPa climbed
-      at 0.5 deg where the constant-q climb flies 1.3 deg, so gravity took less of the thrust
-      there, a saving the surrogate credited without the climb it costs elsewhere; the full
-      trim at the path's own γ agrees with the corrected surrogate to 0.2 % and with the
-      uncorrected one to 2.4 % (docs/models/trajectory.md).
-    - A (ends free) starts at 50 kPa, 4.4 km higher than at 100 kPa, descends at the 4 deg
-      bound and is at 100 kPa from Mach 5.0 on: 1851.33 kg, 2.2 % below the 100 kPa optimum.
-      Its start has 54.7 kJ/kg more energy, worth 77 kg at that optimum's 1.41 kg per kJ/kg:
-      a Mach-to-Mach ascent with a free start altitude is not at equal energy.
-    Both solvers give the same optimum (1e-3 kg)."""
+    - B (100 kPa at both ends) gains less from its dip to 94.8 kPa at Mach 4.6: the dip flew
+      0.5 deg where the constant-q climb flies 1.3 deg, so gravity took less of the thrust
+      there, which the surrogate credited without charging the climb back. On 26 nodes Ipopt
+      stays at 100 kPa (1892.6402 kg, the 100 kPa optimum to 1e-7) and SLSQP finds the dip
+      (1892.5863, -2.9e-5); converged in nodes (201, Ipopt) it saves 0.24 kg where without
+      gravity it saved 0.35 kg (docs/models/trajectory.md).
+    - A (ends free) starts at 50 kPa, 4.4 km higher than at 100 kPa, descends with its
+      segments at the 4 deg bound and flies 100 kPa from Mach 5.0 on: 1855.43-1855.46 kg,
+      2.0 % below the 100 kPa optimum. Its start has 54.7 kJ/kg more energy, worth 77 kg at
+      that optimum's 1.41 kg per kJ/kg: a Mach-to-Mach ascent with a free start altitude is
+      not at equal energy.
+    """
+    from hyperascent.trajectory._optimize_free import free_path, segment_climb_violated
+
     refined, _ = maps
     surrogate = Surrogate.from_map(refined)
     best = optimum(surrogate, 100e3).fuel_used
@@ -228,18 +232,21 @@ def test_with_the_climb_s_gravity_the_dip_is_gone_and_an_open_start_starts_high(
     b = optimum(surrogate, "free", dynamic_pressure_start=100e3, dynamic_pressure_end=100e3,
                 **common)
     assert b.fuel_used <= best * (1 + 1e-9)
-    assert b.fuel_used == pytest.approx(best, rel=1e-6)
-    assert np.all(np.asarray(b.dynamic_pressure) > 99.8e3)
-    assert a.fuel_used == pytest.approx(FREE_REFINED_GRAVITY, abs=1e-3)
+    assert b.fuel_used / best - 1.0 > -3.5e-5
+    assert np.all(np.asarray(b.dynamic_pressure) > 94.5e3)
+    assert a.fuel_used == pytest.approx(FREE_REFINED_GRAVITY, abs=0.04)
     assert a.dynamic_pressure[0] == pytest.approx(50e3, rel=1e-9)
     assert np.all(np.asarray(a.dynamic_pressure)[5:] > 100e3 - 1.0)
-    gamma = np.degrees(np.asarray(a.flight_path_angle))
-    assert np.all(gamma[:4] < -3.9) and np.all(np.abs(gamma) <= 4.0 + 1e-6)
-    assert a.converged and b.converged
+    for path in (a, b):
+        nodes = free_path(np.asarray(path.mach), np.asarray(path.dynamic_pressure))
+        assert not segment_climb_violated(nodes, np.asarray(path.acceleration),
+                                          np.sin(np.radians(4.0)))
+        assert path.converged
 
 
-#: Free path A on the refined map with the climb's gravity [kg] (26 nodes in Mach, half tanks).
-FREE_REFINED_GRAVITY = 1851.3265
+#: Free path A on the refined map with the climb's gravity [kg] (26 nodes in Mach, half tanks;
+#: SLSQP 1855.4588, Ipopt 1855.4275).
+FREE_REFINED_GRAVITY = 1855.44
 
 
 #: Free paths A and B on the refined map without the climb's gravity [kg] (26 nodes in Mach,

@@ -195,21 +195,21 @@ def test_free_altitude_rides_the_100_kpa_bound_but_at_two_grid_mach_numbers(surr
 
 def test_with_the_climb_s_gravity_an_open_start_descends_from_50_kpa(surrogate, direct):
     """The map's fuel flow at the acceleration of the path's own γ (the default): A starts at
-    50 kPa (a higher start at Mach 4.5 has more energy), descends and rides 100 kPa from
-    Mach 5.0 on (but at Mach 5.5-5.6, 89.5 kPa), about 1.7 % below the 100 kPa optimum
-    (SLSQP 1852.28 kg; Ipopt stops at 1856.27 kg on this kinked surrogate,
-    docs/models/trajectory.md); B, held at 100 kPa at both ends, is within 0.03 % of that
+    50 kPa (a higher start at Mach 4.5 has more energy), descends with its segments at the
+    4 deg bound and rides 100 kPa from Mach 5.0 on (but at Mach 5.4-5.6), about 1.6 % below
+    the 100 kPa optimum (SLSQP 1854.21 kg; Ipopt 1853.86 on this kinked surrogate,
+    docs/models/trajectory.md); B, held at 100 kPa at both ends, is within 0.01 % of that
     optimum (1883.30 against 1883.46 kg)."""
     best = direct[100e3].fuel_used
     a = run(surrogate, "free", "direct", dynamic_pressure_bounds=(50e3, 100e3))
     b = run(surrogate, "free", "direct", dynamic_pressure_bounds=(50e3, 100e3),
             dynamic_pressure_start=100e3, dynamic_pressure_end=100e3)
-    assert a.fuel_used == pytest.approx(1852.28, abs=0.01)
-    assert b.fuel_used == pytest.approx(best, rel=3e-4) and b.fuel_used <= best * (1 + 1e-9)
+    assert a.fuel_used == pytest.approx(1854.21, abs=0.01)
+    assert b.fuel_used == pytest.approx(best, rel=1e-4) and b.fuel_used <= best * (1 + 1e-9)
     assert a.dynamic_pressure[0] == pytest.approx(50e3, rel=1e-9)
-    later = np.asarray(a.dynamic_pressure)[5:] < 100e3 - 1.0  # but at Mach 5.5, where the
-    dip = np.asarray(a.mach)[5:][later]  # 95 and 100 kPa lines tie, and 5.6
-    assert dip.size <= 2 and np.all((dip > 5.45) & (dip < 5.65))
+    later = np.asarray(a.dynamic_pressure)[5:] < 100e3 - 1.0  # but about Mach 5.5, where the
+    dip = np.asarray(a.mach)[5:][later]  # 95 and 100 kPa lines tie
+    assert dip.size <= 3 and np.all((dip > 5.35) & (dip < 5.65))
     for path in (a, b):
         assert np.all(np.abs(path.flight_path_angle) <= np.radians(4.0) + 1e-9)
 
