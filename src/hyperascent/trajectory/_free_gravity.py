@@ -37,7 +37,8 @@ discretisation artefact (session 20, docs/models/trajectory.md).
 
 What this does not correct: the normal balance. The trim's lift also carries
 m V dγ/dt, and a map has the constant-q rate (Eq. 12); a free path that bends
-its γ needs another lift and so another induced drag. The trim's other
+its γ needs another lift and so another drag and thrust. :func:`turn_excess`
+measures it; the free-altitude result's message reports its largest value. The trim's other
 γ-dependent terms (m g cos γ in the lift, Earth rotation) change by a share
 |cos γ − cos γ_q| <= 1 − cos 4° = 2.4e-3 at |γ|, |γ_q| <= 4°.
 """
@@ -48,8 +49,9 @@ import numpy as np
 
 from hyperascent.atmosphere import altitude_for_dynamic_pressure, us76
 from hyperascent.constants import EARTH_RADIUS_US76, STANDARD_GRAVITY
+from hyperascent.flight.constant_q import flight_path_rate
 
-__all__ = ["gravity", "gravity_factor", "level_slope", "node_slope"]
+__all__ = ["gravity", "gravity_factor", "level_slope", "node_slope", "turn_excess"]
 
 
 def gravity(altitude):
@@ -137,3 +139,28 @@ def gravity_factor(speed: np.ndarray, altitude: np.ndarray, level: np.ndarray) -
     slope = node_slope(speed, altitude, before[0], before[1], after[0], after[1])
     g = gravity(altitude)
     return (speed + g * slope) / (speed + g * level)
+
+
+def turn_excess(speed, acceleration, dynamic_pressure, flight_path_angle, factor
+                ) -> np.ndarray:
+    """V (dγ/dt − dγ_q/dt) at each node: the normal acceleration the map does not hold [m/s^2].
+
+    Parameters
+    ----------
+    speed, acceleration, dynamic_pressure, flight_path_angle : numpy.ndarray
+        The path's nodes: V [m/s], a [m/s^2], q [Pa], γ [rad] (shape (n,), n >= 2).
+    factor : numpy.ndarray or float
+        κ at each node [-] (1 without the climb's gravity).
+
+    Returns
+    -------
+    numpy.ndarray
+        V (a dγ/dV − γ_dot_q): dγ/dV by :func:`numpy.gradient` of the nodes' γ, and
+        γ_dot_q the constant-q climb's rate at the model's acceleration κ a (Eq. 12 with
+        a' = 0, as the map's trims have it). The lift the path needs exceeds the map's
+        by m times this.
+    """
+    rate = acceleration * np.gradient(flight_path_angle, speed)
+    level = flight_path_rate(speed, factor * acceleration, dynamic_pressure)
+    return speed * (rate - level)
+

@@ -21,9 +21,10 @@ envelope are the model's at κ_i a_i, the constant-q acceleration with the same
 thrust minus drag as a_i on the path's own γ
 (:mod:`~hyperascent.trajectory._free_gravity`); κ_i depends on q_i−1, q_i and
 q_i+1. The fuel gradient is exact (forward sensitivities of the recursion with
-the ∂mdot/∂q of the model, ∂κ/∂q and dV_i/dq_i); dV/dq, dh/dq, ∂κ/∂q,
-∂a_max/∂q and the γ rows use central differences of the atmosphere and the
-envelope.
+the ∂mdot/∂q of the model, ∂κ/∂q and dV_i/dq_i); dV/dq, dh/dq, ∂κ/∂q and
+∂a_max/∂q are central differences of the atmosphere and the envelope, the γ
+rows' derivatives follow from dV/dq and dh/dq
+(:mod:`~hyperascent.trajectory._free_climb`).
 """
 
 from __future__ import annotations
@@ -33,18 +34,17 @@ from scipy.optimize import minimize
 
 from hyperascent.atmosphere import altitude_for_dynamic_pressure, us76
 from hyperascent.errors import ConvergenceError
+from hyperascent.trajectory._free_climb import (
+    climb_jacobian,
+    climb_rows,
+    segment_climb_violated,
+)
 from hyperascent.trajectory._free_gravity import gravity_factor, level_slope
 from hyperascent.trajectory._optimize_path import Path, _density_log_slope
 from hyperascent.trajectory._optimize_problem import Problem
 
-__all__ = [
-    "best_free_start",
-    "finish_free_start",
-    "free_path",
-    "free_problem",
-    "free_schedule",
-    "segment_climb_violated",
-]
+__all__ = ["best_free_start", "finish_free_start", "free_path", "free_problem",
+           "free_schedule"]
 
 _Q_STEP = 1e-6  # relative step of the central differences in q
 
@@ -115,48 +115,6 @@ def _factor_jacobian(path: Path, up: Path, down: Path) -> np.ndarray:
         jacobian[:, j] = (sides[0] - sides[1]) / (up.dynamic_pressure[j]
                                                   - down.dynamic_pressure[j])
     return jacobian
-
-
-def _climb_rows(speed, altitude, a, sine: float) -> list[np.ndarray]:
-    """|γ| <= γ_max on every segment at both of its ends, Eq. (10), as rows >= 0.
-
-    σ_i = (h_i − h_i−1) / (V_i − V_i−1) is segment i's slope; the rows are
-    V_e sin γ_max ∓ a_e σ_i at its start e = i−1 and at its end e = i, each (n − 1,).
-    They imply the bound on :func:`numpy.gradient`'s node slope (inside a
-    positive-weighted mean of two segments' slopes; at an end that end's segment's).
-    """
-    slope = np.diff(altitude) / np.diff(speed)
-    start, end = a[:-1] * slope, a[1:] * slope
-    return [speed[:-1] * sine - start, speed[:-1] * sine + start,
-            speed[1:] * sine - end, speed[1:] * sine + end]
-
-
-def _climb_jacobian(path: Path, a, speed_slope, height_slope, sine: float
-                    ) -> list[np.ndarray]:
-    """∂(rows of :func:`_climb_rows`)/∂(a, q), each (n − 1, 2n) [q columns per Pa]."""
-    n = a.size
-    step, rise = np.diff(path.speed), np.diff(path.altitude)
-    slope = rise / step
-    # ∂σ_i/∂q_i−1 and ∂σ_i/∂q_i from dh/dq and dV/dq of the segment's two nodes
-    by_start = (-height_slope[:-1] * step + rise * speed_slope[:-1]) / step**2
-    by_end = (height_slope[1:] * step - rise * speed_slope[1:]) / step**2
-    segments = np.arange(n - 1)
-    blocks = []
-    for node in (segments, segments + 1):  # the rows at each segment's start, then end
-        for sign in (-1.0, 1.0):
-            block = np.zeros((n - 1, 2 * n))
-            block[segments, node] = sign * slope
-            block[segments, n + node] += speed_slope[node] * sine
-            block[segments, n + segments] += sign * a[node] * by_start
-            block[segments, n + segments + 1] += sign * a[node] * by_end
-            blocks.append(block)
-    return blocks
-
-
-def segment_climb_violated(path: Path, a, sine: float) -> bool:
-    """Whether |γ| exceeds γ_max (``sine`` = sin γ_max) at either end of some segment."""
-    return bool(min(np.min(row) for row in _climb_rows(path.speed, path.altitude, a, sine))
-                < -1e-6 * sine * float(np.max(path.speed)))
 
 
 def _sensitivity(problem: Problem, a, profile, speed_slope, factor_jacobian=None
@@ -244,7 +202,7 @@ def free_schedule(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angl
         c = at(x)
         p, a = c["problem"].path, c["a"]
         envelope = c["problem"].envelope(np.arange(n), c["profile"].fraction) - a
-        rows = [envelope, *_climb_rows(p.speed, p.altitude, a, sine),
+        rows = [envelope, *climb_rows(p.speed, p.altitude, a, sine),
                 np.diff(p.speed) - 1e-6 * (p.speed[-1] - p.speed[0])]
         if base.climb_gravity:  # κ a within the model's accelerations
             rows.append(c["problem"].factor(np.arange(n)) * a - floor)
@@ -270,7 +228,7 @@ def free_schedule(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angl
         order = np.zeros((n - 1, 2 * n))
         order[:, n + 1:] += np.diag(c["vq"][1:])
         order[:, n:-1] -= np.diag(c["vq"][:-1])
-        rows = [env, *_climb_jacobian(p, a, c["vq"], c["hq"], sine), order]
+        rows = [env, *climb_jacobian(p, a, c["vq"], c["hq"], sine), order]
         if c["kq"] is not None:
             rows.append(np.hstack([np.diag(kappa), a[:, None] * c["kq"]]))
         jac = np.vstack(rows)

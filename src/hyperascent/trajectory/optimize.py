@@ -30,11 +30,13 @@ from dataclasses import replace
 import numpy as np
 from threadpoolctl import threadpool_limits
 
+from hyperascent.constants import STANDARD_GRAVITY
 from hyperascent.errors import ConvergenceError, InputError, require_in_range
 from hyperascent.trajectory._free_dynamic_programming import (
     free_dynamic_programming_schedule,
     free_seed,
 )
+from hyperascent.trajectory._free_gravity import turn_excess
 from hyperascent.trajectory._optimize_direct import direct_schedule, start_schedules
 from hyperascent.trajectory._optimize_free import finish_free_start, free_problem, free_schedule
 from hyperascent.trajectory._optimize_free_ipopt import free_ipopt_schedule
@@ -215,8 +217,7 @@ def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fractio
                 finished = finish_free_start(problem, a, q, q_low, q_high, float(np.sin(angle)))
                 if finished is not None:
                     a, q = finished[2], finished[3]
-            return build_trajectory(free_problem(problem, q), a, method=method,
-                                    converged=True, message=message, free_altitude=True)
+            return _free_trajectory(problem, q, a, method, True, message)
         return _free_ascent(problem, q_low, q_high, angle, count, seed, solver)
     problem = checked_problem(model, mach_start, mach_end, dynamic_pressure, fuel_fraction_start,
                               nodes, min_acceleration, spacing)
@@ -285,5 +286,24 @@ def _free_ascent(base: Problem, q_low, q_high, angle: float, count: int, seed: i
         # worse stationary point (Ipopt on the coarse MAX-1B map, docs/models/trajectory.md)
         a, q, converged = grid[2], grid[3], False
         message += f"; kept that start, which burns less ({grid[1]:.10g} kg) than its polish"
-    return build_trajectory(free_problem(base, q), a, method="direct", converged=converged,
-                            message=message, free_altitude=True)
+    return _free_trajectory(base, q, a, "direct", converged, message)
+
+
+def _free_trajectory(base: Problem, q, a, method: str, converged: bool, message: str
+                     ) -> Trajectory:
+    """Return the free-altitude schedule (a, q) on its path; its message says how it turns.
+
+    The map holds the constant-q climb's rate of γ (Eq. 12); a free path turns at its
+    own, and the lift it needs beyond the map's, m V (dγ/dt − dγ_q/dt)
+    (:func:`~hyperascent.trajectory._free_gravity.turn_excess`), is not in its fuel flow.
+    """
+    problem = free_problem(base, q)
+    trajectory = build_trajectory(problem, a, method=method, converged=converged,
+                                  message=message, free_altitude=True)
+    excess = turn_excess(trajectory.speed, trajectory.acceleration, trajectory.dynamic_pressure,
+                         trajectory.flight_path_angle, problem.factor(np.arange(q.size)))
+    i = int(np.argmax(np.abs(excess)))
+    return replace(trajectory, message=(
+        f"{message}; turn beyond the map's constant-q climb, V (dγ/dt − dγ_q/dt): up to "
+        f"{excess[i]:+.3g} m/s^2 ({excess[i] / STANDARD_GRAVITY:+.2g} g) at Mach "
+        f"{trajectory.mach[i]:.4g}, lift not in the fuel flow"))

@@ -202,3 +202,29 @@ def test_the_stored_trims_at_gamma_are_the_vehicle_s():
     assert down.converged and level.converged
     assert down.fuel_mass_flow == pytest.approx(at_gamma, rel=1e-4)
     assert level.fuel_mass_flow == pytest.approx(at_level, rel=1e-4)
+
+
+def test_the_message_reports_the_turn_the_map_does_not_hold():
+    """The lift beyond the map's constant-q rate, m V (dγ/dt − dγ_q/dt): an open start that
+    descends and pulls up reports it; a path held at one q reports next to none (the nodes'
+    difference of γ against Eq. 12)."""
+    import re
+
+    from hyperascent.trajectory._free_gravity import turn_excess
+
+    model = dataclasses.replace(FALLING, pressure_slope=-0.05)
+    common = dict(nodes=9, dynamic_pressure_bounds=(50e3, 100e3))
+    open_start = optimize_ascent(model, 5.0, 6.0, "free", 0.5, "direct", **common)
+    held = optimize_ascent(model, 5.0, 6.0, "free", 0.5, "direct", dynamic_pressure_start=100e3,
+                           dynamic_pressure_end=100e3, **common)
+
+    def reported(path):
+        return float(re.search(r"dγ_q/dt\): up to ([-+0-9.e]+) m/s\^2", path.message).group(1))
+
+    kappa = free_path(np.asarray(open_start.mach), np.asarray(open_start.dynamic_pressure),
+                      gravity=True).acceleration_factor
+    excess = turn_excess(open_start.speed, open_start.acceleration, open_start.dynamic_pressure,
+                         open_start.flight_path_angle, kappa)
+    assert reported(open_start) == pytest.approx(excess[np.argmax(np.abs(excess))], rel=2e-3)
+    assert abs(reported(open_start)) > 1.0
+    assert abs(reported(held)) < 0.05

@@ -222,7 +222,8 @@ def test_with_the_climb_s_gravity_the_dip_shrinks_and_an_open_start_starts_high(
       that optimum's 1.41 kg per kJ/kg: a Mach-to-Mach ascent with a free start altitude is
       not at equal energy.
     """
-    from hyperascent.trajectory._optimize_free import free_path, segment_climb_violated
+    from hyperascent.trajectory._free_climb import segment_climb_violated
+    from hyperascent.trajectory._optimize_free import free_path
 
     refined, _ = maps
     surrogate = Surrogate.from_map(refined)

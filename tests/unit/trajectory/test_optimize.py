@@ -322,12 +322,8 @@ def test_free_altitude_gradient_is_the_derivative_of_the_fuel(gravity):
 def test_the_segment_climb_rows_and_their_jacobian():
     """|γ| is bounded at both ends of every segment; the rows' Jacobian in (a, q) equals central
     differences, and the rows imply the bound on numpy.gradient's node slope."""
-    from hyperascent.trajectory._optimize_free import (
-        _climb_jacobian,
-        _climb_rows,
-        _q_slopes,
-        free_path,
-    )
+    from hyperascent.trajectory._free_climb import climb_jacobian, climb_rows
+    from hyperascent.trajectory._optimize_free import _q_slopes, free_path
 
     mach, a = np.linspace(7, 13, 7), np.linspace(2, 4, 7)
     q = np.array([60e3, 72e3, 66e3, 80e3, 75e3, 88e3, 90e3])
@@ -335,10 +331,10 @@ def test_the_segment_climb_rows_and_their_jacobian():
 
     def rows(a, q):
         p = free_path(mach, q)
-        return np.concatenate(_climb_rows(p.speed, p.altitude, a, sine))
+        return np.concatenate(climb_rows(p.speed, p.altitude, a, sine))
 
     speed_slope, height_slope, _, _ = _q_slopes(mach, q)
-    exact = np.vstack(_climb_jacobian(free_path(mach, q), a, speed_slope, height_slope, sine))
+    exact = np.vstack(climb_jacobian(free_path(mach, q), a, speed_slope, height_slope, sine))
     by_a = np.array([(rows(a + 1e-6 * e, q) - rows(a - 1e-6 * e, q)) / 2e-6
                      for e in np.eye(7)]).T
     by_q = np.array([(rows(a, q + e) - rows(a, q - e)) / 2.0 for e in np.eye(7)]).T
