@@ -28,7 +28,8 @@ s_q that of the constant-q path at the state's q from the previous node's Mach
 number (the first node, reached by no segment, as on a constant-q climb). The
 direct method's κ uses both of a node's segments, so its envelope can differ
 from the grid's by the difference of the two slopes; a grid schedule is
-projected onto the direct method's envelope when it starts it.
+projected onto the direct method's envelope when it is returned
+(``method="dynamic_programming"``) or kept as the direct method's answer.
 """
 
 from __future__ import annotations

@@ -52,11 +52,14 @@ class Trajectory:
     acceleration : numpy.ndarray
         Acceleration along the flight path at each node [m/s^2].
     max_acceleration : numpy.ndarray
-        Largest trimmed acceleration at each node with the fuel on board there [m/s^2].
+        Largest trimmed acceleration at each node with the fuel on board there [m/s^2]
+        (free altitude with the climb's gravity: a_max / κ, the largest a on the path's
+        own γ, :mod:`~hyperascent.trajectory._free_gravity`).
     flight_path_angle : numpy.ndarray
         Flight-path angle at each node [rad], Eq. (11) (a dh/dV = V sin γ).
     fuel_mass_flow : numpy.ndarray
-        Fuel mass flow at each node [kg/s].
+        Fuel mass flow at each node [kg/s] (free altitude with the climb's gravity: the
+        model's at κ a).
     fuel_fraction : numpy.ndarray
         Fuel on board over the tank capacity at each node [-].
     cumulative_fuel : numpy.ndarray

@@ -228,3 +228,11 @@ def test_the_message_reports_the_turn_the_map_does_not_hold():
     assert reported(open_start) == pytest.approx(excess[np.argmax(np.abs(excess))], rel=2e-3)
     assert abs(reported(open_start)) > 1.0
     assert abs(reported(held)) < 0.05
+
+
+def test_a_bad_climb_gravity_is_named():
+    from hyperascent.errors import InputError
+
+    with pytest.raises(InputError, match="climb_gravity"):
+        optimize_ascent(FALLING, 5.0, 6.0, "free", 0.5, "direct", nodes=5, climb_gravity="yes")
+
