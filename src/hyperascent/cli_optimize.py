@@ -276,6 +276,11 @@ def _node_study(surrogate, mach_start, mach_end, q, args, method, counts, accele
             "extrapolated_kg": study.extrapolated, "table": study.table()}
 
 
+def _free_path_row(rows) -> dict:
+    """Return the direct method's free-altitude row (not the grid's, which follows it)."""
+    return next(row for row in rows if row["method"].startswith("free altitude, q in"))
+
+
 def _write_and_print(args, surrogate, mach_start, mach_end, q, rows, best, methods,
                      node_study=None):
     if args.out and best is None:
@@ -310,13 +315,16 @@ def _write_and_print(args, surrogate, mach_start, mach_end, q, rows, best, metho
         print(f"{row['method']:{width}s} {row['fuel_used_kg']:10.1f} {row['time_s']:9.1f}  "
               f"{'yes' if row['converged'] else 'no: ' + row['message'][:60]}")
     if q == "free":
+        free = _free_path_row(rows)
         print("free-altitude q at the nodes [kPa]: "
-              + " ".join(f"{v:.1f}" for v in rows[-1]["dynamic_pressure_kpa"]))
+              + " ".join(f"{v:.1f}" for v in free["dynamic_pressure_kpa"]))
+        if "turn beyond" in free["message"]:
+            print("free-altitude " + free["message"][free["message"].index("turn beyond"):])
     if node_study is not None:
         print(f"\nnode convergence of {node_study['method']}:")
         print(node_study["table"])
     if args.out:
-        print(f"wrote {args.out} ({rows[-1]['method'] if q == 'free' else methods[0]})")
+        print(f"wrote {args.out} ({_free_path_row(rows)['method'] if q == 'free' else methods[0]})")
 
 
 def add_optimize_parser(subparsers, parser_class=None) -> argparse.ArgumentParser:

@@ -173,6 +173,19 @@ def test_free_altitude_node_convergence_is_reported(multi_q_map_file, capsys):
     assert changes[1] < changes[0]  # converging
 
 
+def test_the_human_output_s_q_and_turn_are_the_direct_path_s_not_the_grid_s(multi_q_map_file,
+                                                                            capsys):
+    common = ["optimize", "--map", str(multi_q_map_file), "--q-kpa", "free", "--nodes", "9",
+              "--fuel", "0.5"]
+    rows = run_json(capsys, *common[1:])["results"]
+    assert cli.main(common) == 0
+    out = capsys.readouterr().out
+    direct = next(r for r in rows if r["method"] == "free altitude, q in 50-100 kPa")
+    listed = out.split("free-altitude q at the nodes [kPa]: ")[1].splitlines()[0]
+    assert listed == " ".join(f"{v:.1f}" for v in direct["dynamic_pressure_kpa"])
+    assert "free-altitude turn beyond the map's constant-q climb" in out
+
+
 def test_free_altitude_human_output_lists_q_at_the_nodes(multi_q_map_file, capsys):
     assert cli.main(["optimize", "--map", str(multi_q_map_file), "--q-kpa", "free",
                      "--q-bounds", "60:100", "--nodes", "5", "--fuel", "0.5"]) == 0
