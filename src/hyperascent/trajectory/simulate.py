@@ -205,21 +205,30 @@ def simulate(vehicle, trajectory, *, trim_function: Callable | None = None,
                   f"  mdot {mdot:7.3f} kg/s  {result.reason}", file=sys.stderr, flush=True)
         return mdot
 
+    scheduled = np.asarray(trajectory.fuel_mass_flow, dtype=float)
+
+    def known(mdot, v):
+        # a failed trim (NaN) leaves its sample NaN and the simulated fuel NaN; the fuel on
+        # board at the next samples follows the schedule's own flow there instead
+        return mdot if np.isfinite(mdot) else float(np.interp(v, speed, scheduled))
+
     fuel = float(np.asarray(trajectory.fuel_fraction, dtype=float)[0]) * capacity
     t = 0.0
     mdot_start = fly(t, speed[0], acceleration[0], fuel / capacity, True)
-    burnt = 0.0
+    burnt, on_board = 0.0, fuel
     for i in range(speed.size - 1):
         dt = 2.0 * (speed[i + 1] - speed[i]) / (acceleration[i] + acceleration[i + 1])
         a_mid = 0.5 * (acceleration[i] + acceleration[i + 1])
         v_mid = speed[i] + acceleration[i] * 0.5 * dt + 0.125 * (acceleration[i + 1]
                                                                  - acceleration[i]) * dt
-        on_board = fuel - burnt
-        mdot_mid = fly(t + 0.5 * dt, v_mid, a_mid, (on_board - 0.5 * dt * mdot_start) / capacity,
+        start = known(mdot_start, speed[i])
+        mdot_mid = fly(t + 0.5 * dt, v_mid, a_mid, (on_board - 0.5 * dt * start) / capacity,
                        False)
-        predicted_end = on_board - 0.5 * dt * (mdot_start + mdot_mid)
+        middle = known(mdot_mid, v_mid)
+        predicted_end = on_board - 0.5 * dt * (start + middle)
         mdot_end = fly(t + dt, speed[i + 1], acceleration[i + 1], predicted_end / capacity, True)
         burnt += dt / 6.0 * (mdot_start + 4.0 * mdot_mid + mdot_end)
+        on_board -= dt / 6.0 * (start + 4.0 * middle + known(mdot_end, speed[i + 1]))
         t += dt
         mdot_start = mdot_end
 

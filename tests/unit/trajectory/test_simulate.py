@@ -131,6 +131,27 @@ def test_failed_trims_are_reported_not_hidden():
     assert "elevon" in sim.reasons[0]
 
 
+def test_a_failed_trim_does_not_stop_the_flight():
+    """After a trim fails (NaN flow) the later samples still get a finite fuel on board (the
+    schedule's own flow stands in for the failed one in that prediction only): the flight goes
+    on to the end, the failure is recorded, and the simulated fuel is NaN, not a guess."""
+    fractions = []
+
+    def trim(vehicle, **kwargs):
+        fraction = kwargs["fuel_fraction"]
+        if not np.isfinite(fraction):
+            raise AssertionError("a NaN fuel fraction reached the trim")
+        fractions.append(fraction)
+        failed = len(fractions) == 2  # the first segment's midpoint
+        return SimpleNamespace(converged=not failed, reason="engine limit" if failed
+                               else "converged", fuel_mass_flow=5.0)
+
+    sim = simulate(FakeVehicle(), schedule([2200.0, 2400.0, 2600.0], 2.0), trim_function=trim)
+    assert len(fractions) == 5 and np.all(np.diff(fractions) < 0.0)
+    assert list(sim.converged) == [True, False, True, True, True]
+    assert np.isnan(sim.fuel_used)
+
+
 def test_errors_name_the_field():
     bad = schedule([2200.0, 2600.0], 2.0)
     bad.acceleration = np.array([2.0, 0.0])
