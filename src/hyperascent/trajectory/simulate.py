@@ -26,7 +26,11 @@ schedule the altitude and dynamic pressure are interpolated in speed from the
 schedule and the flight-path angle is the schedule's.
 
 The result sets the trimmed fuel flows beside the surrogate's at the nodes
-and the simulated fuel and time beside the schedule's predictions.
+and the simulated fuel and time beside the schedule's predictions. Where a
+trim fails (a schedule on a surrogate's envelope can ask for more than the
+vehicle gives) its sample is NaN, and so is the simulated fuel; the flight
+goes on, the fuel on board at the next samples following the schedule's own
+flow in place of the failed one, so that every other sample is still trimmed.
 """
 
 from __future__ import annotations
