@@ -184,7 +184,7 @@ def _free_altitude_runs(surrogate, mach_start, mach_end, args, bounds):
                     (("start", ends["dynamic_pressure_start"]),
                      ("end", ends["dynamic_pressure_end"])) if value is not None)
     fixed += "" if ends["climb_gravity"] else ", without climb gravity"
-    row = _row(f"free altitude, q in {low / 1e3:g}-{high / 1e3:g} kPa{fixed}", best)
+    row = _row(f"{_FREE_ROW} {low / 1e3:g}-{high / 1e3:g} kPa{fixed}", best)
     row["dynamic_pressure_kpa"] = [float(v) / 1e3 for v in best.dynamic_pressure]
     rows.append(row)
     if args.method in ("all", "dynamic_programming"):
@@ -276,9 +276,13 @@ def _node_study(surrogate, mach_start, mach_end, q, args, method, counts, accele
             "extrapolated_kg": study.extrapolated, "table": study.table()}
 
 
+#: How the direct method's free-altitude row is named (the grid's follows it).
+_FREE_ROW = "free altitude, q in"
+
+
 def _free_path_row(rows) -> dict:
     """Return the direct method's free-altitude row (not the grid's, which follows it)."""
-    return next(row for row in rows if row["method"].startswith("free altitude, q in"))
+    return next(row for row in rows if row["method"].startswith(_FREE_ROW))
 
 
 def _write_and_print(args, surrogate, mach_start, mach_end, q, rows, best, methods,

@@ -47,9 +47,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from hyperascent.atmosphere import altitude_for_dynamic_pressure, us76
 from hyperascent.constants import EARTH_RADIUS_US76, STANDARD_GRAVITY
 from hyperascent.flight.constant_q import flight_path_rate
+from hyperascent.trajectory._optimize_path import speed_and_altitude
 
 __all__ = ["gravity", "gravity_factor", "level_slope", "node_slope", "turn_excess"]
 
@@ -89,9 +89,10 @@ def node_slope(speed, altitude, speed_before, altitude_before, speed_after, alti
     return slope
 
 
-def _speed_altitude(mach, dynamic_pressure):
-    altitude = altitude_for_dynamic_pressure(dynamic_pressure, mach)
-    return mach * us76(altitude).speed_of_sound, altitude
+def _neighbours(values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(values at node i−1, at node i+1) for every node; an end repeats itself (unused)."""
+    return (np.concatenate([values[:1], values[:-1]]),
+            np.concatenate([values[1:], values[-1:]]))
 
 
 def level_slope(mach: np.ndarray, dynamic_pressure: np.ndarray, speed: np.ndarray,
@@ -111,12 +112,9 @@ def level_slope(mach: np.ndarray, dynamic_pressure: np.ndarray, speed: np.ndarra
         :func:`node_slope` through (M_i−1, q_i), (M_i, q_i), (M_i+1, q_i): node i's
         neighbours moved onto node i's constant-q path.
     """
-    before = np.concatenate([mach[:1], mach[:-1]])
-    after = np.concatenate([mach[1:], mach[-1:]])
-    speed_before, altitude_before = _speed_altitude(before, dynamic_pressure)
-    speed_after, altitude_after = _speed_altitude(after, dynamic_pressure)
-    return node_slope(speed, altitude, speed_before, altitude_before, speed_after,
-                      altitude_after)
+    before, after = _neighbours(mach)
+    return node_slope(speed, altitude, *speed_and_altitude(dynamic_pressure, before),
+                      *speed_and_altitude(dynamic_pressure, after))
 
 
 def gravity_factor(speed: np.ndarray, altitude: np.ndarray, level: np.ndarray) -> np.ndarray:
@@ -134,9 +132,10 @@ def gravity_factor(speed: np.ndarray, altitude: np.ndarray, level: np.ndarray) -
     numpy.ndarray
         κ_i (module docstring), s the nodes' own :func:`node_slope`.
     """
-    before = np.concatenate([speed[:1], speed[:-1]]), np.concatenate([altitude[:1], altitude[:-1]])
-    after = np.concatenate([speed[1:], speed[-1:]]), np.concatenate([altitude[1:], altitude[-1:]])
-    slope = node_slope(speed, altitude, before[0], before[1], after[0], after[1])
+    (speed_before, speed_after), (altitude_before, altitude_after) = (
+        _neighbours(speed), _neighbours(altitude))
+    slope = node_slope(speed, altitude, speed_before, altitude_before, speed_after,
+                       altitude_after)
     g = gravity(altitude)
     return (speed + g * slope) / (speed + g * level)
 

@@ -32,7 +32,6 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import minimize
 
-from hyperascent.atmosphere import altitude_for_dynamic_pressure, us76
 from hyperascent.errors import ConvergenceError
 from hyperascent.trajectory._free_climb import (
     climb_jacobian,
@@ -40,7 +39,7 @@ from hyperascent.trajectory._free_climb import (
     segment_climb_violated,
 )
 from hyperascent.trajectory._free_gravity import gravity_factor, level_slope
-from hyperascent.trajectory._optimize_path import Path, _density_log_slope
+from hyperascent.trajectory._optimize_path import Path, _density_log_slope, speed_and_altitude
 from hyperascent.trajectory._optimize_problem import Problem
 
 __all__ = ["best_free_start", "finish_free_start", "free_path", "free_problem",
@@ -69,8 +68,7 @@ def free_path(mach: np.ndarray, dynamic_pressure: np.ndarray, gravity: bool = Fa
     """
     mach = np.asarray(mach, dtype=float)
     q = np.asarray(dynamic_pressure, dtype=float)
-    altitude = altitude_for_dynamic_pressure(q, mach)
-    speed = mach * us76(altitude).speed_of_sound
+    speed, altitude = speed_and_altitude(q, mach)
     factor = (gravity_factor(speed, altitude, level_slope(mach, q, speed, altitude))
               if gravity and mach.size >= 2 else None)
     return Path(mach=mach, speed=speed, altitude=altitude, dynamic_pressure=q,

@@ -17,7 +17,7 @@ from scipy.optimize import brentq
 
 from hyperascent.atmosphere import altitude_for_dynamic_pressure, us76
 
-__all__ = ["Path", "constant_dynamic_pressure_path", "flight_path_angle"]
+__all__ = ["Path", "constant_dynamic_pressure_path", "flight_path_angle", "speed_and_altitude"]
 
 #: Altitude step of the central difference of ln ρ(h) in Eq. (11) [m].
 _DENSITY_STEP = 5.0
@@ -58,10 +58,15 @@ class Path:
         return int(self.mach.size)
 
 
+def speed_and_altitude(dynamic_pressure, mach) -> tuple[np.ndarray, np.ndarray]:
+    """(V = M c(h) [m/s], h = h(q, M) [m]) at ``mach`` [-] and ``dynamic_pressure`` [Pa]."""
+    altitude = altitude_for_dynamic_pressure(dynamic_pressure, mach)
+    return np.asarray(mach, dtype=float) * us76(altitude).speed_of_sound, altitude
+
+
 def _speed(dynamic_pressure: float, mach) -> np.ndarray:
     """V = M c(h(q, M)) [m/s]."""
-    altitude = altitude_for_dynamic_pressure(dynamic_pressure, mach)
-    return np.asarray(mach, dtype=float) * us76(altitude).speed_of_sound
+    return speed_and_altitude(dynamic_pressure, mach)[0]
 
 
 def mach_at_speed(dynamic_pressure: float, speed: float) -> float:
@@ -112,8 +117,7 @@ def constant_dynamic_pressure_path(dynamic_pressure: float, mach_start: float, m
         mach[0], mach[-1] = mach_start, mach_end
         for i, v in enumerate(np.linspace(v_start, v_end, nodes)[1:-1], start=1):
             mach[i] = mach_at_speed(q, v)
-    altitude = altitude_for_dynamic_pressure(q, mach)
-    speed = mach * us76(altitude).speed_of_sound
+    speed, altitude = speed_and_altitude(q, mach)
     return Path(mach=mach, speed=speed, altitude=altitude,
                 dynamic_pressure=np.full(nodes, q), density_log_slope=_density_log_slope(altitude))
 

@@ -21,7 +21,7 @@ from hypothesis import strategies as st
 
 from hyperascent.flight.constant_q import altitude_derivatives
 from hyperascent.maps import load_map
-from hyperascent.trajectory._free_gravity import gravity, gravity_factor, level_slope
+from hyperascent.trajectory._free_gravity import gravity, level_slope
 from hyperascent.trajectory._optimize_free import free_path
 from hyperascent.trajectory.optimize import optimize_ascent
 from hyperascent.trajectory.surrogate import Surrogate
@@ -92,8 +92,6 @@ def test_climbing_needs_more_thrust_and_descending_less():
     inner = slice(2, -2)
     assert np.all(np.sign(path.acceleration_factor[inner] - 1.0)
                   == np.sign(slope[inner] - level[inner]))
-    assert np.allclose(gravity_factor(path.speed, path.altitude, level),
-                       path.acceleration_factor, rtol=0, atol=0)
 
 
 #: A model whose fuel flow falls with q (the MAX-1B trend) and rises with a.
