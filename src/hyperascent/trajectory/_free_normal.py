@@ -1,0 +1,187 @@
+r"""The normal balance along a free-altitude path: the map's trim at an equivalent mass.
+
+A map point (M, a, f, q) is a trim on the constant-q climb. With the wings
+level its force balance along and normal to the flight path is
+
+    F_t / m = a + g sin γ_q(a)                       (tangential),
+    F_n / m = V γ̇_q(a) + n_0(V, h, γ_q(a))           (normal),
+
+with m = m_e + f C (empty mass m_e, tank capacity C), γ_q and γ̇_q the
+constant-q climb's angle and rate at a (Eqs. 11 and 12, constant a: what
+:func:`hyperascent.flight.trim` targets by default), and n_0 = −V γ̇ of the
+same state with no force at all: gravity less the centrifugal, Coriolis and
+transport terms of flight due east on the equator (the map's position), from
+the equations of motion of :mod:`hyperascent.flight.eom`. F_t and F_n are
+the aerodynamic and engine forces along and normal to the velocity; the
+vehicle's cg does not move with its fuel (Table 1, ``vehicle.mass``), and
+in steady pitch the moment balance does not involve the mass, so a trim is
+fixed by (M, q, F_t, F_n, γ, γ̇) up to the body-rate damping of the
+aerodynamics.
+
+A free path at the same (M, q) flies its own γ and γ̇ and needs
+F_t / m = a + g sin γ and F_n / m = V γ̇ + n_0(γ). The map point with the
+same forces has the mass m' = ν m and the acceleration a' with
+
+    m' (a' + g sin γ_q(a')) = m (a + g sin γ)   ⇔   a' = κ a / ν,
+    ν = (V γ̇ + n_0(γ)) / (V γ̇_q(a') + n_0(γ_q(a'))),
+
+κ the tangential factor of :mod:`~hyperascent.trajectory._free_gravity`
+(sin γ = a s / V on both paths, so a + g sin γ = κ (a + g sin γ_q) at
+a' = κ a and ν = 1). ν depends on a' only through the map's own turn
+(γ̇_q ∝ a'², γ_q ∝ a'), so the fixed point converges in a few sweeps.
+The fuel fraction of the equivalent point is
+
+    f' = (ν m − m_e) / C = ν f + (ν − 1) m_e / C.
+
+A pull-up (ν > 1) needs the map at more fuel than the vehicle has, a
+push-over (ν < 1) at less. Where f' leaves the fuel fractions the map
+covers, the map does not hold the turn: the MAX-1B maps have f = 0.3 and 0.5,
+so at half tanks they hold no pull-up at all (docs/models/trajectory.md).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from hyperascent.errors import InputError
+from hyperascent.flight.condition import FlightCondition
+from hyperascent.flight.constant_q import flight_path_angle, flight_path_rate
+from hyperascent.flight.eom import derivatives
+
+__all__ = ["NormalEquivalent", "free_fall_normal", "map_normal", "normal_equivalent"]
+
+_NO_FORCE = np.zeros(3)
+
+
+class _UnitMass:
+    """Mass properties of 1 kg: with no force the rates do not depend on them."""
+
+    mass = 1.0
+    inertia_b = np.eye(3)
+
+
+def free_fall_normal(mach, altitude, path_angle) -> np.ndarray:
+    """n_0 = −V dγ/dt with no aerodynamic or engine force [m/s^2].
+
+    Parameters
+    ----------
+    mach, altitude, path_angle : array_like
+        M [-], h [m] and γ [rad] of flight due east on the equator (the map's
+        trims), broadcast together.
+
+    Returns
+    -------
+    numpy.ndarray
+        The normal acceleration that lift must supply per unit mass for γ to hold:
+        gravity's normal component less the centrifugal, Coriolis and transport
+        terms (:func:`hyperascent.flight.eom.derivatives` at zero force).
+    """
+    mach, altitude, angle = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in
+                                                  (mach, altitude, path_angle)))
+    out = np.empty(mach.shape)
+    for index in np.ndindex(mach.shape):
+        condition = FlightCondition(mach=float(mach[index]), altitude=float(altitude[index]),
+                                    flight_path_angle=float(angle[index]))
+        rates = derivatives(condition, _NO_FORCE, _NO_FORCE, _UnitMass())
+        out[index] = -condition.speed * rates.flight_path_rate
+    return out
+
+
+def map_normal(mach, speed, altitude, acceleration, dynamic_pressure) -> np.ndarray:
+    """F_n / m of the map's trim at (M, a, q): V γ̇_q(a) + n_0(γ_q(a)) [m/s^2].
+
+    Parameters
+    ----------
+    mach, speed, altitude : array_like
+        M [-], V [m/s], h [m] of the constant-q path at q.
+    acceleration : array_like
+        The map's a [m/s^2].
+    dynamic_pressure : array_like
+        q [Pa].
+
+    Returns
+    -------
+    numpy.ndarray
+        With γ_q and γ̇_q of Eqs. (11) and (12) at constant a, as the map's trims.
+    """
+    angle = flight_path_angle(speed, acceleration, dynamic_pressure)
+    rate = flight_path_rate(speed, acceleration, dynamic_pressure)
+    return np.asarray(speed, dtype=float) * rate + free_fall_normal(mach, altitude, angle)
+
+
+@dataclass(frozen=True)
+class NormalEquivalent:
+    """The map point that holds a free path's node: a', f' and ν = m' / m.
+
+    Attributes
+    ----------
+    acceleration : numpy.ndarray
+        a' = κ a / ν [m/s^2].
+    fuel_fraction : numpy.ndarray
+        f' = ν f + (ν − 1) m_e / C [-] (may lie outside [0, 1]).
+    mass_ratio : numpy.ndarray
+        ν [-]: > 1 a pull-up beyond the map's turn, < 1 a push-over.
+    """
+
+    acceleration: np.ndarray
+    fuel_fraction: np.ndarray
+    mass_ratio: np.ndarray
+
+
+def normal_equivalent(mach, speed, altitude, dynamic_pressure, acceleration, factor,
+                      path_angle, path_angle_rate, fuel_fraction, empty_mass: float,
+                      capacity: float, tolerance: float = 1e-12, max_sweeps: int = 50
+                      ) -> NormalEquivalent:
+    """Solve the module docstring's fixed point for the map point with the path's forces.
+
+    Parameters
+    ----------
+    mach, speed, altitude, dynamic_pressure : array_like
+        The path's nodes: M [-], V [m/s], h [m], q [Pa].
+    acceleration : array_like
+        The path's a = dV/dt [m/s^2].
+    factor : array_like
+        κ, the tangential factor [-] (1: the path's γ is the constant-q climb's).
+    path_angle, path_angle_rate : array_like
+        The path's γ [rad] and dγ/dt [rad/s].
+    fuel_fraction : array_like
+        f on board [-].
+    empty_mass, capacity : float
+        m_e and C [kg], > 0.
+    tolerance : float
+        Convergence of ν [-].
+    max_sweeps : int
+        Fixed-point sweeps.
+
+    Returns
+    -------
+    NormalEquivalent
+
+    Raises
+    ------
+    InputError
+        If ``empty_mass`` or ``capacity`` is not positive, or the path's normal
+        force per unit mass is not positive (a push-over beyond weightlessness).
+    """
+    for name, value in (("empty_mass", empty_mass), ("capacity", capacity)):
+        if not (np.isfinite(value) and value > 0.0):
+            raise InputError(name, value, "> 0 kg")
+    speed = np.asarray(speed, dtype=float)
+    tangential = np.asarray(factor, dtype=float) * np.asarray(acceleration, dtype=float)
+    path = speed * np.asarray(path_angle_rate, dtype=float) + free_fall_normal(
+        mach, altitude, path_angle)
+    if np.any(path <= 0.0):
+        raise InputError("flight_path_rate", float(np.min(path)),
+                         "a turn that leaves the lift positive (V dγ/dt + n_0 > 0 m/s^2)")
+    ratio = np.ones(np.broadcast(speed, tangential, path).shape)
+    for _ in range(max_sweeps):
+        new = path / map_normal(mach, speed, altitude, tangential / ratio, dynamic_pressure)
+        if np.all(np.abs(new - ratio) <= tolerance):
+            ratio = new
+            break
+        ratio = new
+    fraction = np.asarray(fuel_fraction, dtype=float)
+    return NormalEquivalent(tangential / ratio,
+                            ratio * fraction + (ratio - 1.0) * empty_mass / capacity, ratio)
