@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hyperascent.errors import InputError, require_in_range
-from hyperascent.flight._broyden import broyden_solve
+from hyperascent.flight._broyden import EDGE_REASON, broyden_solve
 from hyperascent.flight.condition import Controls, FlightCondition
 from hyperascent.flight.constant_q import flight_path_angle as constant_q_gamma
 from hyperascent.flight.constant_q import flight_path_rate as constant_q_gamma_rate
@@ -84,6 +84,17 @@ class TrimSettings:
         Forward-difference steps of the unknowns (their units).
     max_evaluations : int
         Budget of force evaluations per trim.
+    stop_at_edge : bool
+        Give up where the solver has reached the edge of the engine's (or the
+        model's) solutions within one difference step and an equation cannot
+        reach zero before it (:mod:`hyperascent.flight._broyden`, "At the
+        model's edge"); False creeps on to the edge and refreshes the Jacobian
+        there first. Default True.
+    stop_at_bound : bool
+        Give up after a stall where the refreshed Jacobian's Newton step holds a
+        control (ER, say) at its limit and still leaves an equation short
+        (:mod:`hyperascent.flight._broyden`, "Held at a bound"); False iterates on
+        until the budget or a second stall. Default True.
     """
 
     alpha_limits: tuple[float, float] = (math.radians(-4.0), math.radians(10.0))
@@ -95,6 +106,8 @@ class TrimSettings:
     tolerance: tuple[float, ...] = (1e-3, 1e-5, 1e-5, 1e-4, 1e-4, 1e-4)
     step: tuple[float, ...] = (2e-4, 1e-3, 2e-3, 1e-3, 1e-3, 1e-3)
     max_evaluations: int = 60
+    stop_at_edge: bool = True
+    stop_at_bound: bool = True
 
     def bounds(self, mesh) -> tuple[np.ndarray, np.ndarray]:
         """Lower and upper bounds of the six unknowns, the control ones from the vehicle mesh."""
@@ -314,7 +327,9 @@ def trim(vehicle, mach: float, dynamic_pressure: float, acceleration: float = 0.
         engine_failures.clear()  # those were at the start's alpha, not steps of the solver
     solved = broyden_solve(residual, v0, tolerance=settings.tolerance, step=settings.step,
                            lower=lower, upper=upper,
-                           max_evaluations=settings.max_evaluations)
+                           max_evaluations=settings.max_evaluations,
+                           stop_at_edge=settings.stop_at_edge,
+                           stop_at_bound=settings.stop_at_bound)
     v = solved.x
     cond, forces = evaluated[tuple(v)]
     reason = solved.reason
@@ -324,7 +339,10 @@ def trim(vehicle, mach: float, dynamic_pressure: float, acceleration: float = 0.
         else:
             beyond = (solved.wanted < lower - 1e-12) | (solved.wanted > upper + 1e-12)
             limited = beyond if np.any(beyond) else solved.at_bound
-            if np.any(limited):
+            at_edge = reason == EDGE_REASON and _engine_limit(engine_failures, v, reason)
+            if at_edge:  # stopped where the engine has no solution: that is the limit
+                reason = at_edge
+            elif np.any(limited):
                 names = ", ".join(
                     f"{n} (the Newton step asks for {_display(n, w)}, limits "
                     f"{_display(n, lo)} to {_display(n, hi)})"
