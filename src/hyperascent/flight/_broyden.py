@@ -203,7 +203,8 @@ def _locate_edge(scaled, x: np.ndarray, edge: np.ndarray, difference_step: np.nd
 
 #: Why :func:`broyden_solve` stopped at the model's edge (module docstring).
 EDGE_REASON = ("at the model's edge: no solution of the model within one difference step, "
-         "and an equation that cannot reach zero before it")
+               "and an equation that cannot reach zero before it")
+
 
 def _held_short(jac, r, full, wanted, x, lower, upper) -> bool:
     """Whether the projected Newton step, held at a bound, leaves an equation short.
