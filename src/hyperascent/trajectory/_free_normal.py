@@ -45,7 +45,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hyperascent.errors import InputError
+from hyperascent.errors import ConvergenceError, InputError, require_in_range
 from hyperascent.flight.condition import FlightCondition
 from hyperascent.flight.constant_q import flight_path_angle, flight_path_rate
 from hyperascent.flight.eom import derivatives
@@ -164,10 +164,11 @@ def normal_equivalent(mach, speed, altitude, dynamic_pressure, acceleration, fac
     InputError
         If ``empty_mass`` or ``capacity`` is not positive, or the path's normal
         force per unit mass is not positive (a push-over beyond weightlessness).
+    ConvergenceError
+        If ν does not settle within ``max_sweeps``.
     """
     for name, value in (("empty_mass", empty_mass), ("capacity", capacity)):
-        if not (np.isfinite(value) and value > 0.0):
-            raise InputError(name, value, "> 0 kg")
+        require_in_range(name, value, 0.0, low_inclusive=False, unit="kg")
     speed = np.asarray(speed, dtype=float)
     tangential = np.asarray(factor, dtype=float) * np.asarray(acceleration, dtype=float)
     path = speed * np.asarray(path_angle_rate, dtype=float) + free_fall_normal(
@@ -178,10 +179,13 @@ def normal_equivalent(mach, speed, altitude, dynamic_pressure, acceleration, fac
     ratio = np.ones(np.broadcast(speed, tangential, path).shape)
     for _ in range(max_sweeps):
         new = path / map_normal(mach, speed, altitude, tangential / ratio, dynamic_pressure)
-        if np.all(np.abs(new - ratio) <= tolerance):
-            ratio = new
-            break
+        settled = bool(np.all(np.abs(new - ratio) <= tolerance))
         ratio = new
+        if settled:
+            break
+    else:
+        raise ConvergenceError(f"the mass ratio ν did not settle to {tolerance:g} in "
+                               f"{max_sweeps} sweeps")
     fraction = np.asarray(fuel_fraction, dtype=float)
     return NormalEquivalent(tangential / ratio,
                             ratio * fraction + (ratio - 1.0) * empty_mass / capacity, ratio)

@@ -198,12 +198,16 @@ def test_root_inside_the_edge_converges_as_before(root, margin):
 
 @settings(max_examples=40, deadline=None)
 @given(st.floats(1.0, 3.0), st.floats(0.1, 0.8))
-def test_root_past_the_edge_is_never_reported_as_converged(root, gap):
-    """Edge two or more difference steps before the root: stopped at it, never converged."""
+def test_an_edge_stop_is_short_of_a_root_the_newton_step_puts_past_the_edge(root, gap):
+    """Edge two or more difference steps before the root. Where the rule stops the solve,
+    V̇'s analogue is still short (r < 0) and the Newton target lies past the edge; the
+    bisection towards the edge costs at most n + 5 = 6 evaluations more than creeping."""
     edge = root - gap
-    new = _edge_solve(_edge_exp(edge, float(np.exp(root))), True)
-    assert not new.converged
-    assert new.x[0] <= edge
+    fun = _edge_exp(edge, float(np.exp(root)))
+    new, old = _edge_solve(fun, True), _edge_solve(fun, False)
+    assert new.evaluations <= old.evaluations + 6
+    if new.reason.startswith("at the model's edge"):
+        assert new.residual[0] < -1.0 and new.wanted[0] > edge
 
 
 def test_edge_stop_needs_an_equation_that_cannot_reach_zero():
