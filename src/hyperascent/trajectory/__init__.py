@@ -10,13 +10,17 @@
 - :mod:`~hyperascent.trajectory.convergence`: :func:`node_convergence`, one ascent at
   rising node counts with the observed order and Richardson's estimate of the error;
 - :mod:`~hyperascent.trajectory.simulate`: :func:`simulate`, a schedule flown in
-  time with the full vehicle model, trimming along the way.
+  time with the full vehicle model, trimming along the way;
+- :mod:`~hyperascent.trajectory.normal_balance`: :func:`normal_balance`, a schedule's
+  nodes priced at the map points that hold their own turns (the lift a path's
+  γ̇ needs beyond the map's constant-q climb).
 """
 
 from __future__ import annotations
 
 from hyperascent.trajectory.convergence import NodeConvergence, node_convergence
 from hyperascent.trajectory.fuel import FuelHistory, fuel_history, fuel_used, segment_times
+from hyperascent.trajectory.normal_balance import NormalBalance, normal_balance
 from hyperascent.trajectory.optimize import METHODS, optimize_ascent
 from hyperascent.trajectory.protocol import FuelFlowModel
 from hyperascent.trajectory.schedule import Trajectory
@@ -29,12 +33,14 @@ __all__ = [
     "FuelFlowModel",
     "FuelHistory",
     "NodeConvergence",
+    "NormalBalance",
     "Simulation",
     "Surrogate",
     "Trajectory",
     "fuel_history",
     "fuel_used",
     "node_convergence",
+    "normal_balance",
     "optimize_ascent",
     "segment_times",
     "simulate",

@@ -1,0 +1,240 @@
+r"""The normal balance of a trajectory: the fuel it burns with the lift its turns need.
+
+Every solver prices a node by the map's trim at (M, a, f, q), and a map's trim
+flies the constant-q climb's turn (Eq. 12 at constant a). A path that turns
+otherwise (a free-altitude path's pull-up or push-over, or an acceleration that
+changes along a constant-q path) needs another lift, and so another drag and
+thrust. :func:`normal_balance` prices each node at the map point whose forces
+per unit mass are the node's along *and* normal to its flight path
+(:mod:`~hyperascent.trajectory._free_normal`):
+
+    a' = κ a / ν,   f' = ν f + (ν − 1) m_e / C,
+    ν = (V γ̇ + n_0(γ)) / (V γ̇_q(a') + n_0(γ_q(a'))),
+    κ = (a + g sin γ) / (a + g sin γ_q(a)),
+
+with the path's γ (``Trajectory.flight_path_angle``), γ̇ = a dγ/dV by
+:func:`numpy.gradient` (as :func:`~hyperascent.trajectory._free_gravity.turn_excess`),
+g the US 1976 gravity at the node, γ_q and γ̇_q the constant-q climb's at the
+node's q (Eqs. 11 and 12) and m_e the empty mass. The same forces give the same
+trim, so that map point's fuel flow is the node's. Checked against full MAX-1B
+trims in session 21: 0.015 % on turns of ±1–2 m/s² (ν 0.84–1.21), where the
+tangential balance alone misses by 2.1–2.7 % (tests/unit/trajectory/test_free_normal.py).
+
+Where f' lies a little past the map's fuel fractions (any pull-up from the top of
+them), the fuel flow is extended to first order in f (``fuel_fraction_reach``);
+a' a little past its acceleration axis (``ACCELERATION_REACH`` of its span), to
+first order in a. Further out the map does not hold that node's turn: the node
+is reported as not covered, and the fuel is not integrated. Otherwise Eq. (15)
+is marched again with the normal-balanced fuel flow
+(:func:`~hyperascent.trajectory.fuel.fuel_history`). Where a' lies past the
+envelope (a schedule on it that pulls up: the extra lift costs drag the engine
+has no thrust left for), the model's fit is still priced there and the excess is
+reported (``envelope_margin``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from hyperascent.errors import InputError, require_in_range
+from hyperascent.flight.constant_q import flight_path_angle
+from hyperascent.trajectory._free_gravity import gravity
+from hyperascent.trajectory._free_normal import normal_equivalent
+from hyperascent.trajectory.fuel import fuel_history
+
+__all__ = ["ACCELERATION_REACH", "NormalBalance", "normal_balance"]
+
+
+@dataclass(frozen=True)
+class NormalBalance:
+    """A trajectory's nodes priced with their normal balance (module docstring).
+
+    Attributes
+    ----------
+    mass_ratio : numpy.ndarray
+        ν at each node [-]: 1 on the map's own turn, > 1 a pull-up beyond it.
+    flight_path_rate : numpy.ndarray
+        The path's γ̇ = a dγ/dV [rad/s].
+    acceleration : numpy.ndarray
+        a' of the equivalent map point [m/s^2].
+    fuel_fraction : numpy.ndarray
+        f' of the equivalent map point [-], with the fuel on board of the
+        re-marched history if every node is covered, else of the trajectory.
+    fuel_fraction_extension : numpy.ndarray
+        Its f' less the nearest fuel fraction the model has [-] (0 inside it).
+    covered : numpy.ndarray
+        Whether the model prices the equivalent point: f' within
+        ``fuel_fraction_reach`` of its fuel fractions and a' within
+        ``ACCELERATION_REACH`` of its acceleration axis, bool.
+    envelope_margin : numpy.ndarray
+        a_max(M, f', q) − a' [m/s^2], a_max at the nearest fraction the model
+        has: negative where the turn needs more thrust than the map's trims
+        reached (a schedule on the envelope that pulls up), within the map's
+        envelope resolution or beyond it.
+    fuel_mass_flow : numpy.ndarray
+        The model's fuel flow at the equivalent point [kg/s] (NaN where not covered).
+    fuel_used : float
+        Fuel burnt over the schedule with these fuel flows [kg], Eq. (15);
+        NaN unless every node is covered.
+    tangential_fuel_used : float
+        The trajectory's own ``fuel_used``: the tangential balance only [kg].
+    """
+
+    mass_ratio: np.ndarray
+    flight_path_rate: np.ndarray
+    acceleration: np.ndarray
+    fuel_fraction: np.ndarray
+    fuel_fraction_extension: np.ndarray
+    covered: np.ndarray
+    envelope_margin: np.ndarray
+    fuel_mass_flow: np.ndarray
+    fuel_used: float
+    tangential_fuel_used: float
+
+    @property
+    def change(self) -> float:
+        """Fuel with the normal balance over that without, less 1 [-] (NaN if not covered)."""
+        return self.fuel_used / self.tangential_fuel_used - 1.0
+
+
+#: How far past the model's acceleration axis a' may lie, as a share of the axis's span
+#: [-]: priced to first order in a there. A schedule on the axis's top at the map's own
+#: turn has ν − 1 of the γ̇ stencil's error only (1e-4 at 21 nodes, a' = a / ν).
+ACCELERATION_REACH = 0.01
+
+
+class _Pricing:
+    """The model at equivalent points, extended linearly in f and a a little past its axes."""
+
+    def __init__(self, model, reach: float):
+        self.model = model
+        self.reach = reach
+        self.low, self.high = getattr(model, "fuel_fraction_range", (0.0, 1.0))
+        self.a_low, self.a_high = getattr(model, "acceleration_range", (0.0, math.inf))
+        self.a_reach = ACCELERATION_REACH * (self.a_high - self.a_low)
+
+    def extension(self, fraction):
+        """Return f' less the nearest fraction the model has [-]."""
+        return fraction - np.clip(fraction, self.low, self.high)
+
+    def covered(self, fraction, acceleration) -> np.ndarray:
+        """Whether f' and a' lie within reach of the model's axes, bool."""
+        past = acceleration - np.clip(acceleration, self.a_low, self.a_high)
+        return (np.abs(self.extension(fraction)) <= self.reach) & (np.abs(past) <= self.a_reach)
+
+    def envelope_margin(self, mach, acceleration, fraction, dynamic_pressure):
+        """a_max at the nearest fraction the model has, less a' [m/s^2]."""
+        nearest = np.clip(fraction, self.low, self.high)
+        return self.model.max_acceleration(mach, nearest, dynamic_pressure) - acceleration
+
+    def flow(self, mach, acceleration, fraction, dynamic_pressure):
+        """mdot_f at (a', f'), first order past the model's axes [kg/s]."""
+        f_near = np.clip(fraction, self.low, self.high)
+        a_near = np.clip(acceleration, self.a_low, self.a_high)
+        flow = self.model.fuel_mass_flow(mach, a_near, f_near, dynamic_pressure)
+        past_f, past_a = fraction - f_near, acceleration - a_near
+        if np.any(past_f != 0.0) or np.any(past_a != 0.0):
+            gradient = self.model.fuel_mass_flow_gradient(mach, a_near, f_near,
+                                                          dynamic_pressure)
+            flow = flow + gradient[1] * past_a + gradient[2] * past_f
+        return flow
+
+
+def normal_balance(trajectory, model, *, empty_mass: float | None = None,
+                   fuel_fraction_reach: float = 0.1) -> NormalBalance:
+    """Price a trajectory's nodes at the map points that hold their turns.
+
+    Parameters
+    ----------
+    trajectory : Trajectory
+        A schedule of :func:`~hyperascent.trajectory.optimize_ascent` (constant or
+        free dynamic pressure) or :func:`~hyperascent.trajectory.schedule.build_trajectory`.
+    model : FuelFlowModel
+        The fuel-flow model it was priced with (a :class:`~hyperascent.Surrogate`).
+    empty_mass : float, optional
+        m_e, the vehicle's mass with empty tanks [kg], > 0 (MAX-1A and MAX-1B:
+        19 300 kg, ``vehicle.mass_properties(0).mass``). Default the model's
+        ``empty_mass`` (:attr:`Surrogate.empty_mass`).
+    fuel_fraction_reach : float
+        How far past the model's fuel fractions f' may lie [-], in [0, 1]: there
+        the fuel flow is extended to first order in f (the model's ∂mdot/∂f at
+        its nearest fraction) and the envelope is taken at that fraction. A
+        start at the top of a map's fractions needs it for any pull-up at all
+        (f' = ν f + (ν − 1) m_e / C > f). The default 0.1 is 2380 kg of MAX-1B's
+        fuel, 7.6 % of its mass at half tanks; with a fuel flow quadratic in the
+        mass (induced drag ∝ lift² ∝ m²) the first-order extension is off by at most
+        about that share squared of the extended part, 0.6 %. Beyond it a node
+        is not covered.
+
+    Returns
+    -------
+    NormalBalance
+
+    Raises
+    ------
+    InputError
+        If ``empty_mass`` is not positive (or not given and the model has none),
+        or the trajectory has fewer than two nodes or an acceleration that is
+        not positive.
+    """
+    if empty_mass is None:
+        empty_mass = getattr(model, "empty_mass", None)
+        if empty_mass is None or not np.isfinite(empty_mass):
+            raise InputError("empty_mass", empty_mass, "a mass > 0 kg (the model has none: "
+                             "pass the vehicle's, vehicle.mass_properties(0).mass)")
+    m_e = float(require_in_range("empty_mass", empty_mass, 0.0, low_inclusive=False,
+                                 unit="kg"))
+    pricing = _Pricing(model, float(require_in_range("fuel_fraction_reach",
+                                                     fuel_fraction_reach, 0.0, 1.0)))
+    t = trajectory
+    speed, altitude = np.asarray(t.speed, dtype=float), np.asarray(t.altitude, dtype=float)
+    if speed.size < 2:
+        raise InputError("trajectory.speed", speed.size, "at least 2 nodes")
+    a = np.asarray(require_in_range("trajectory.acceleration", t.acceleration, 0.0,
+                                    low_inclusive=False, unit="m/s^2"), dtype=float)
+    mach, q = np.asarray(t.mach, dtype=float), np.asarray(t.dynamic_pressure, dtype=float)
+    gamma = np.asarray(t.flight_path_angle, dtype=float)
+    rate = a * np.gradient(gamma, speed)
+    g = gravity(altitude)
+    factor = (a + g * np.sin(gamma)) / (a + g * np.sin(flight_path_angle(speed, a, q)))
+    capacity = float(model.fuel_capacity)
+
+    def equivalent(fraction):
+        return normal_equivalent(mach, speed, altitude, q, a, factor, gamma, rate, fraction,
+                                 m_e, capacity)
+
+    eq = equivalent(np.asarray(t.fuel_fraction, dtype=float))
+    fraction, total = eq.fuel_fraction, float("nan")
+    covered = pricing.covered(fraction, eq.acceleration)
+    flow = np.full(mach.shape, np.nan)
+    if covered.all():
+        ratio = eq.mass_ratio
+        node = {float(v): i for i, v in enumerate(speed)}
+
+        def node_flow(v, _a, f):
+            i = node[float(v)]
+            f_eq = ratio[i] * f + (ratio[i] - 1.0) * m_e / capacity
+            return float(pricing.flow(mach[i], eq.acceleration[i], f_eq, q[i]))
+
+        history = fuel_history(speed, a, node_flow,
+                               fuel_fraction_start=float(t.fuel_fraction[0]),
+                               tank_mass=capacity)
+        fraction = ratio * history.fuel_fraction + (ratio - 1.0) * m_e / capacity
+        covered = pricing.covered(fraction, eq.acceleration)
+        flow[covered] = history.fuel_mass_flow[covered]
+        if covered.all():
+            total = history.total_fuel
+    elif covered.any():
+        flow[covered] = pricing.flow(mach[covered], eq.acceleration[covered],
+                                     fraction[covered], q[covered])
+    return NormalBalance(mass_ratio=eq.mass_ratio, flight_path_rate=rate,
+                         acceleration=eq.acceleration, fuel_fraction=fraction,
+                         fuel_fraction_extension=pricing.extension(fraction),
+                         covered=covered,
+                         envelope_margin=pricing.envelope_margin(mach, eq.acceleration,
+                                                                 fraction, q),
+                         fuel_mass_flow=flow, fuel_used=total,
+                         tangential_fuel_used=float(t.fuel_used))
