@@ -19,6 +19,8 @@ import json
 import math
 from pathlib import Path
 
+import numpy as np
+
 from hyperascent.errors import HyperAscentError
 
 __all__ = ["add_optimize_parser"]
@@ -136,10 +138,28 @@ def _surrogate(args):
     return Surrogate.from_map(load_map(path), scram_only=args.scram_only)
 
 
-def _row(name, trajectory) -> dict:
-    return {"method": name, "fuel_used_kg": float(trajectory.fuel_used),
-            "time_s": float(trajectory.total_time), "converged": bool(trajectory.converged),
-            "nodes": int(trajectory.nodes), "message": trajectory.message}
+def _row(name, trajectory, surrogate=None) -> dict:
+    row = {"method": name, "fuel_used_kg": float(trajectory.fuel_used),
+           "time_s": float(trajectory.total_time), "converged": bool(trajectory.converged),
+           "nodes": int(trajectory.nodes), "message": trajectory.message}
+    if surrogate is not None and math.isfinite(surrogate.empty_mass):
+        row.update(_normal_balance(trajectory, surrogate))
+    return row
+
+
+def _normal_balance(trajectory, surrogate) -> dict:
+    """Price the schedule with its turns' lift (hyperascent.trajectory.normal_balance)."""
+    from hyperascent.trajectory.normal_balance import normal_balance
+
+    try:
+        balance = normal_balance(trajectory, surrogate)
+    except HyperAscentError as error:
+        return {"normal_balance_fuel_kg": None, "normal_balance_note": str(error)}
+    fuel = balance.fuel_used
+    return {"normal_balance_fuel_kg": float(fuel) if math.isfinite(fuel) else None,
+            "normal_balance_uncovered_nodes": int(np.count_nonzero(~balance.covered)),
+            "normal_balance_mass_ratio": [float(balance.mass_ratio.min()),
+                                          float(balance.mass_ratio.max())]}
 
 
 def _failed_row(name, nodes, error) -> dict:
@@ -175,7 +195,7 @@ def _free_altitude_runs(surrogate, mach_start, mach_end, args, bounds):
     if best is None and not runs:
         raise OptimizeCommandError(f"--q-bounds {bounds[0] / 1e3:g}:{bounds[1] / 1e3:g}: "
                                    f"{message}")
-    rows = [_row(run.label, run.trajectory) if run.trajectory is not None
+    rows = [_row(run.label, run.trajectory, surrogate) if run.trajectory is not None
             else _failed_row(run.label, args.nodes, run.error) for run in runs]
     if best is None:
         raise OptimizeCommandError(message)
@@ -184,7 +204,7 @@ def _free_altitude_runs(surrogate, mach_start, mach_end, args, bounds):
                     (("start", ends["dynamic_pressure_start"]),
                      ("end", ends["dynamic_pressure_end"])) if value is not None)
     fixed += "" if ends["climb_gravity"] else ", without climb gravity"
-    row = _row(f"{_FREE_ROW} {low / 1e3:g}-{high / 1e3:g} kPa{fixed}", best)
+    row = _row(f"{_FREE_ROW} {low / 1e3:g}-{high / 1e3:g} kPa{fixed}", best, surrogate)
     row["dynamic_pressure_kpa"] = [float(v) / 1e3 for v in best.dynamic_pressure]
     rows.append(row)
     if args.method in ("all", "dynamic_programming"):
@@ -198,7 +218,7 @@ def _free_altitude_runs(surrogate, mach_start, mach_end, args, bounds):
         except HyperAscentError as error:
             rows.append(_failed_row(label + fixed, args.nodes, str(error)))
         else:
-            grid_row = _row(label + fixed, grid)
+            grid_row = _row(label + fixed, grid, surrogate)
             grid_row["dynamic_pressure_kpa"] = [float(v) / 1e3 for v in grid.dynamic_pressure]
             rows.append(grid_row)
     return rows, best
@@ -246,7 +266,7 @@ def _constant_q_runs(surrogate, mach_start, mach_end, q, args, methods, accelera
                     raise
                 rows.append(_failed_row(name, args.nodes, error))
                 continue
-            rows.append(_row(name, trajectory))
+            rows.append(_row(name, trajectory, surrogate))
             if method == methods[0] and best is None:
                 best = trajectory
     return rows, best
@@ -311,13 +331,24 @@ def _write_and_print(args, surrogate, mach_start, mach_end, q, rows, best, metho
     print(f"Mach {mach_start:g} -> {mach_end:g} at {where}, "
           f"tanks {args.fuel:.0%} full ({args.nodes} nodes)")
     width = max(32, *(len(row["method"]) for row in rows))
-    print(f"{'trajectory':{width}s} {'fuel [kg]':>10s} {'time [s]':>9s}  converged")
+    balanced = any("normal_balance_fuel_kg" in row for row in rows)
+    header = f" {'with turns [kg]':>15s}" if balanced else ""
+    print(f"{'trajectory':{width}s} {'fuel [kg]':>10s} {'time [s]':>9s}{header}  converged")
     for row in rows:
         if row["fuel_used_kg"] is None:
-            print(f"{row['method']:{width}s} {'-':>10s} {'-':>9s}  no: {row['message'][:70]}")
+            print(f"{row['method']:{width}s} {'-':>10s} {'-':>9s}{' ' * len(header)}  "
+                  f"no: {row['message'][:70]}")
             continue
-        print(f"{row['method']:{width}s} {row['fuel_used_kg']:10.1f} {row['time_s']:9.1f}  "
+        turns = ""
+        if balanced:
+            value = row.get("normal_balance_fuel_kg")
+            turns = f" {value:15.1f}" if value is not None else f" {'off the map':>15s}"
+        print(f"{row['method']:{width}s} {row['fuel_used_kg']:10.1f} {row['time_s']:9.1f}{turns}  "
               f"{'yes' if row['converged'] else 'no: ' + row['message'][:60]}")
+    if balanced:
+        print("with turns: the nodes priced at the map points that hold their own turns "
+              "(hyperascent.trajectory.normal_balance); off the map: a node's equivalent fuel "
+              "fraction lies past the map's")
     if q == "free":
         free = _free_path_row(rows)
         print("free-altitude q at the nodes [kPa]: "

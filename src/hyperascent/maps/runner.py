@@ -319,6 +319,7 @@ def build_map(vehicle, *, mach, acceleration, fuel_fraction, dynamic_pressure, s
     attrs = {
         "vehicle_name": vehicle.name, "vehicle_file_hash": vehicle.file_hash,
         "fuel_capacity": float(vehicle.mass_properties(1.0).fuel_mass),
+        "empty_mass": float(vehicle.mass_properties(0.0).mass),
         "hyperascent_version": version, "created": started.isoformat(timespec="seconds"),
         "line": line, "warm_start": "true" if warm_start else "false",
         "refine_envelope": int(refine_envelope),

@@ -16,7 +16,8 @@ self-describing NetCDF dataset, readable without HyperAscent:
 * ``data_<variable>`` (..., acceleration): the trimmed values fitted, NaN at
   holes; ``point_mode`` (int8 flags, see its ``flag_meanings``);
 * attributes: ``format`` = ``"hyperascent-surrogate"``, ``format_version``,
-  ``fuel_capacity`` [kg], ``degree``, ``scram_only``, the fitting package
+  ``fuel_capacity`` [kg], ``empty_mass`` [kg] (NaN if unknown; files before
+  session 22 have none and read as NaN), ``degree``, ``scram_only``, the fitting package
   version and the source map's attributes prefixed ``map_`` (vehicle_name,
   vehicle_file_hash, hyperascent_version, created, run_id, ...).
 
@@ -26,6 +27,7 @@ Not pickle: a pickle runs code when read and breaks when the class changes.
 from __future__ import annotations
 
 import importlib.util
+import math
 import os
 from dataclasses import dataclass, field
 
@@ -67,6 +69,7 @@ class SurrogateTables:
     acceleration_center: float
     acceleration_scale: float
     provenance: dict = field(default_factory=dict)
+    empty_mass: float = math.nan
 
     @property
     def axes(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -115,6 +118,7 @@ def write(tables: SurrogateTables, path, version: str, engine: str | None = None
         "format": FORMAT, "format_version": FORMAT_VERSION,
         "fitted_with_hyperascent_version": version,
         "fuel_capacity": float(tables.fuel_capacity), "degree": int(tables.degree),
+        "empty_mass": float(tables.empty_mass),
         "scram_only": int(tables.scram_only),
         "acceleration_center": float(tables.acceleration_center),
         "acceleration_scale": float(tables.acceleration_scale),
@@ -172,6 +176,7 @@ def read(path) -> SurrogateTables:
         envelope={k: values(f"max_acceleration_{k}") for k in ("any", *modes)},
         units={n: str(ds[f"coefficient_{n}"].attrs.get("units", "")) for n in names},
         fuel_capacity=float(ds.attrs["fuel_capacity"]), degree=int(ds.attrs["degree"]),
+        empty_mass=float(ds.attrs.get("empty_mass", math.nan)),
         scram_only=bool(int(ds.attrs["scram_only"])),
         acceleration_center=float(ds.attrs["acceleration_center"]),
         acceleration_scale=float(ds.attrs["acceleration_scale"]),

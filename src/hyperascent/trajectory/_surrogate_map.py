@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from hyperascent.errors import InputError
+from hyperascent.errors import InputError, require_in_range
 from hyperascent.maps.grid import DIMS
 from hyperascent.trajectory._surrogate_fit import fit_lines
 from hyperascent.trajectory._surrogate_io import MODE_CODES, SurrogateTables
@@ -28,6 +28,8 @@ DEFAULT_VARIABLES = ("fuel_mass_flow", "alpha", "equivalence_ratio", "elevon", "
 
 #: Dataset attribute holding the fuel mass of full tanks [kg].
 FUEL_CAPACITY_ATTR = "fuel_capacity"
+#: Dataset attribute holding the vehicle's mass with empty tanks [kg] (maps since session 22).
+EMPTY_MASS_ATTR = "empty_mass"
 
 _MAP = "an operating map (hyperascent.maps.runner.map_dataset)"
 
@@ -55,6 +57,32 @@ def _fuel_capacity(ds, fuel_capacity) -> float:
     return value
 
 
+def _empty_mass(ds, empty_mass) -> float:
+    """m_e [kg]: given, the map's attribute, or its preset's by file hash; NaN if none.
+
+    Maps built before session 22 carry no ``empty_mass``; a map whose
+    ``vehicle_file_hash`` is that of a preset (the shipped maps) has the preset's.
+    """
+    stored = ds.attrs.get(EMPTY_MASS_ATTR)
+    if empty_mass is not None:
+        value = float(require_in_range("empty_mass", empty_mass, 0.0, low_inclusive=False,
+                                       unit="kg"))
+        if stored is not None and not math.isclose(float(stored), value, rel_tol=1e-9):
+            raise InputError("empty_mass", value, f"the map's own {EMPTY_MASS_ATTR} = "
+                             f"{float(stored):.10g} kg (or leave it out)")
+        return value
+    if stored is not None:
+        return float(stored)
+    from hyperascent.vehicle.vehicle import PRESETS, Vehicle
+
+    digest = ds.attrs.get("vehicle_file_hash")
+    for name in PRESETS:
+        vehicle = Vehicle.from_preset(name)
+        if digest is not None and vehicle.file_hash == digest:
+            return float(vehicle.mass_properties(0.0).mass)
+    return math.nan
+
+
 def _point_modes(ds, status: np.ndarray) -> np.ndarray:
     """Return the MODE_CODES flag of every point."""
     codes = np.zeros(status.shape, dtype=np.int8)
@@ -74,7 +102,7 @@ def _covered(feasible: np.ndarray, axis: int) -> slice:
 
 
 def tables_from_map(ds, *, fuel_capacity=None, degree: int = 2, scram_only: bool = False,
-                    variables=None) -> SurrogateTables:
+                    variables=None, empty_mass=None) -> SurrogateTables:
     """Classify the map's points, fit every variable and build the envelope.
 
     Parameters are those of :meth:`hyperascent.trajectory.surrogate.Surrogate.from_map`.
@@ -92,6 +120,7 @@ def tables_from_map(ds, *, fuel_capacity=None, degree: int = 2, scram_only: bool
         if axis.ndim != 1 or not np.all(np.isfinite(axis)) or np.any(np.diff(axis) <= 0.0):
             raise InputError("ds", f"its {name} axis", f"{_MAP}: finite, strictly increasing axes")
     capacity = _fuel_capacity(ds, fuel_capacity)
+    empty = _empty_mass(ds, empty_mass)
     codes = _point_modes(ds, _array(ds, "status").astype(str))
     if scram_only and not np.any(codes == MODE_CODES["scram"]):
         raise InputError("scram_only", True, "a map with scram-mode points (this one has none)")
@@ -139,7 +168,7 @@ def tables_from_map(ds, *, fuel_capacity=None, degree: int = 2, scram_only: bool
         acceleration=a, point_mode=codes, data=data, coefficients=coefficients,
         envelope=envelope, units=units, fuel_capacity=capacity, degree=int(degree),
         scram_only=bool(scram_only), acceleration_center=float(center),
-        acceleration_scale=float(scale), provenance=provenance)
+        acceleration_scale=float(scale), provenance=provenance, empty_mass=empty)
 
 
 def _largest(a: np.ndarray, where: np.ndarray) -> np.ndarray:

@@ -89,6 +89,10 @@ class Surrogate:
     ----------
     fuel_capacity : float
         Fuel mass of full tanks [kg].
+    empty_mass : float
+        The vehicle's mass with empty tanks [kg] (for
+        :func:`~hyperascent.trajectory.normal_balance.normal_balance`); NaN if
+        unknown.
     mach_range, acceleration_range, fuel_fraction_range, dynamic_pressure_range : tuple
         (lowest, highest) values covered [-], [m/s^2], [-], [Pa]; equal ends
         for an axis the map holds at one value.
@@ -116,7 +120,8 @@ class Surrogate:
 
     @classmethod
     def from_map(cls, ds, *, fuel_capacity: float | None = None, degree: int = 2,
-                 scram_only: bool = False, variables=None) -> Surrogate:
+                 scram_only: bool = False, variables=None,
+                 empty_mass: float | None = None) -> Surrogate:
         """Fit the response surfaces and envelope of an operating map.
 
         Parameters
@@ -138,6 +143,11 @@ class Surrogate:
             Float variables of the map to fit (``fuel_mass_flow`` always is).
             Default: those of fuel_mass_flow, alpha, equivalence_ratio,
             elevon, thrust, specific_impulse the map holds.
+        empty_mass : float, optional
+            The vehicle's mass with empty tanks [kg], > 0. Default: the map's
+            attribute ``empty_mass`` (maps since session 22), else that of the
+            preset whose vehicle-file hash the map has, else NaN; if given and
+            the map has one, they must agree.
 
         Returns
         -------
@@ -147,10 +157,12 @@ class Surrogate:
         ------
         InputError
             If ``ds`` is not an operating map or has no feasible point, or
-            ``fuel_capacity``, ``degree``, ``scram_only`` or ``variables`` is invalid.
+            ``fuel_capacity``, ``degree``, ``scram_only``, ``variables`` or
+            ``empty_mass`` is invalid.
         """
         return cls(tables_from_map(ds, fuel_capacity=fuel_capacity, degree=degree,
-                                   scram_only=scram_only, variables=variables))
+                                   scram_only=scram_only, variables=variables,
+                                   empty_mass=empty_mass))
 
     @classmethod
     def load(cls, path) -> Surrogate:
@@ -187,6 +199,10 @@ class Surrogate:
     @property
     def fuel_capacity(self) -> float:  # noqa: D102 (documented on the class)
         return self._tables.fuel_capacity
+
+    @property
+    def empty_mass(self) -> float:  # noqa: D102
+        return self._tables.empty_mass
 
     @property
     def mach_range(self) -> tuple[float, float]:  # noqa: D102

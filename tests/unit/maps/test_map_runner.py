@@ -74,6 +74,7 @@ def test_dataset_layout_attributes_and_provenance(vehicle):
     assert ds.attrs["vehicle_name"] == "MAX-1A"
     assert ds.attrs["vehicle_file_hash"] == vehicle.file_hash
     assert ds.attrs["fuel_capacity"] == 23800.0  # Table 1, read by trajectory.Surrogate
+    assert ds.attrs["empty_mass"] == 19300.0  # Table 1: 43 100 kg full less the fuel
     assert ds.attrs["hyperascent_version"] == ha.__version__
     assert ds.attrs["created"].startswith("20")
     assert ds.attrs["points_total"] == 54

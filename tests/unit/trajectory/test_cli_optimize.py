@@ -263,3 +263,25 @@ def test_nothing_flyable_is_one_error_line(map_file, capsys):
     err = capsys.readouterr().err
     assert status != 0 and "no schedule can fly this ascent" in err
     assert "fuel_fraction_start = 0.01" in err
+
+
+def test_a_map_with_its_empty_mass_prices_every_schedule_with_its_turns(capsys, tmp_path):
+    """With m_e known (maps since session 22, or a preset's hash) each row gets the
+    normal balance: a constant a at constant q flies the map's own turn, so the same
+    fuel; the rows say how far ν strays from 1."""
+    ds = closed_form_map()
+    ds.attrs["empty_mass"] = 19300.0
+    path = tmp_path / "with_mass.nc"
+    save_map(ds, path)
+    payload = run_json(capsys, "--map", str(path), "--nodes", "21")
+    rows = {row["method"]: row for row in payload["results"]}
+    constant = rows["constant a = 2 m/s^2"]
+    assert constant["normal_balance_fuel_kg"] == pytest.approx(constant["fuel_used_kg"],
+                                                               rel=1e-4)
+    assert constant["normal_balance_mass_ratio"] == pytest.approx([1.0, 1.0], abs=1e-4)
+    assert all(row["normal_balance_uncovered_nodes"] == 0 for row in rows.values())
+    # on the map's top acceleration the stencil's ν − 1 asks for a' = a / ν a little past it
+    top = rows["max_acceleration"]
+    assert top["normal_balance_fuel_kg"] == pytest.approx(top["fuel_used_kg"], rel=1e-4)
+    assert cli.main(["optimize", "--map", str(path), "--nodes", "21"]) == 0
+    assert "with turns [kg]" in capsys.readouterr().out

@@ -605,3 +605,27 @@ def test_every_optimiser_runs_on_a_map_that_stops_at_the_starting_fuel():
     # a start above the fuel the map covers is refused, not clipped to it
     with pytest.raises(InputError, match="fuel_fraction_range"):
         ha.optimize_ascent(surrogate, 7.0, 9.0, 100e3, 1.0)
+
+
+def test_empty_mass_from_the_map_its_preset_or_the_caller(tmp_path):
+    """m_e for the normal balance: the map's attribute, else its preset's by file hash."""
+    import math
+    from pathlib import Path
+
+    from hyperascent.maps import load_map
+
+    ds = synthetic_map()
+    assert math.isnan(Surrogate.from_map(ds).empty_mass)  # no attribute, no preset's hash
+    assert Surrogate.from_map(ds, empty_mass=1.5e4).empty_mass == 1.5e4
+    stored = ds.copy()
+    stored.attrs = {**ds.attrs, "empty_mass": 1.2e4}
+    assert Surrogate.from_map(stored).empty_mass == 1.2e4
+    for value, name in [(1.5e4, "empty_mass"), (0.0, "empty_mass")]:
+        with pytest.raises(InputError) as error:
+            Surrogate.from_map(stored, empty_mass=value)
+        assert error.value.name == name
+    shipped = Path(__file__).resolve().parents[3] / "examples" / "data"
+    model = Surrogate.from_map(load_map(shipped / "max1b_q50-100_mach4.5-7.nc"))
+    assert model.empty_mass == 19300.0  # Table 1, from the MAX-1B preset of the same hash
+    model.save(tmp_path / "s.nc", engine="scipy")
+    assert Surrogate.load(tmp_path / "s.nc").empty_mass == 19300.0
