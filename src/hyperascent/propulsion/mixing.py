@@ -132,6 +132,7 @@ from scipy.optimize import brentq
 
 from hyperascent.constants import AIR_MOLAR_MASS_US76
 from hyperascent.errors import InputError, require_in_range
+from hyperascent.propulsion._mixing_kernel import image_sums, peak_height_profile
 
 __all__ = [
     "HYDROGEN_MOLAR_MASS",
@@ -154,7 +155,6 @@ INJECTOR_MIXING_EFFICIENCY = STOICHIOMETRIC_MIXTURE_FRACTION + (
 
 _TRAJECTORY_COEFFICIENT = 1.6  # Eq. (2)
 _DECAY_COEFFICIENT = 0.85  # Eq. (3)
-_SQRT_2PI = math.sqrt(2.0 * math.pi)
 
 
 # ----------------------------------------------------------------------------- jet exit state
@@ -244,29 +244,14 @@ def jet_exit_state(stagnation_temperature: float, exit_mach: float = 1.0) -> Jet
 
 
 def _periodic_gaussian(u: np.ndarray, sigma: float, period: float) -> np.ndarray:
-    """sum_n exp(-(u - n period)^2 / (2 sigma^2)), by direct sum or its Fourier series."""
-    ratio = sigma / period
-    if ratio < 0.5:
-        u = u - period * np.round(u / period)  # into [-period/2, period/2]
-        count = math.ceil(8.0 * ratio) + 1
-        # all images at once (image n along the first axis), summed in the order n = -count..count
-        shifts = (np.arange(-count, count + 1) * period).reshape((-1,) + (1,) * np.ndim(u))
-        terms = np.exp(-0.5 * ((u - shifts) / sigma) ** 2)
-        total = np.zeros_like(u)
-        for term in terms:
-            total += term
-        return total
-    # Poisson summation:
-    # (sqrt(2 pi) sigma/L) [1 + 2 sum_m exp(-2 pi^2 m^2 sigma^2/L^2) cos(2 pi m u/L)]
-    modes = math.ceil(math.sqrt(40.0) / (math.sqrt(2.0) * math.pi * ratio)) + 1
-    total = np.ones_like(u)
-    for m in range(1, modes + 1):
-        total += (
-            2.0
-            * math.exp(-2.0 * (math.pi * m * ratio) ** 2)
-            * np.cos(2.0 * math.pi * m * u / period)
-        )
-    return (_SQRT_2PI * ratio) * total
+    """sum_n exp(-(u - n period)^2 / (2 sigma^2)), by direct sum or its Fourier series.
+
+    Compiled (:func:`._mixing_kernel.image_sum`): the direct sum while
+    sigma / period < 0.5, else Poisson's summation.
+    """
+    u = np.asarray(u, dtype=float)
+    flat = np.ascontiguousarray(u).reshape(-1)
+    return image_sums(flat, float(sigma), float(period)).reshape(u.shape)
 
 
 # ----------------------------------------------------------------------------- results
@@ -660,29 +645,12 @@ class JetInCrossflow:
     def _peak_y(self, y_c: float, sigma_y: float) -> float:
         """Largest F_y over [0, H] (grid, finer grid, parabola vertex).
 
-        A 201-point grid (plus y_c), a 201-point grid between the neighbours of
-        its best node, then the vertex of the parabola through the three fine
-        points around the maximum: the peak to about 1e-10 relative.
+        A 201-point grid (plus y_c), a 201-point grid over one coarse step either
+        side of its best node, then the vertex of the parabola through the three
+        fine points around the maximum: the peak to about 1e-10 relative
+        (compiled: :func:`._mixing_kernel.peak_height_profile`).
         """
-        grid = np.unique(np.concatenate([np.linspace(0.0, self.height, 201), [y_c]]))
-        values = self._profile_y(grid, y_c, sigma_y)
-        i = int(np.argmax(values))
-        lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, grid.size - 1)]
-        best = float(values[i])
-        if hi > lo:
-            fine = np.linspace(lo, hi, 201)
-            fine_values = self._profile_y(fine, y_c, sigma_y)
-            k = int(np.argmax(fine_values))
-            best = max(best, float(fine_values[k]))
-            if 0 < k < fine.size - 1:
-                f0, f1, f2 = fine_values[k - 1], fine_values[k], fine_values[k + 1]
-                curvature = f0 - 2.0 * f1 + f2
-                if curvature < 0.0:
-                    shift = 0.5 * (f0 - f2) / curvature  # in grid steps, within (-1, 1)
-                    vertex = fine[k] + shift * (fine[1] - fine[0])
-                    best = max(best, float(self._profile_y(np.asarray([vertex]), y_c,
-                                                           sigma_y)[0]))
-        return best
+        return float(peak_height_profile(float(y_c), float(sigma_y), float(self.height)))
 
     def plume(self, x: float) -> tuple[float, float, float, float]:
         """Profile parameters at one station: amplitude, y_c, sigma_y, sigma_z.
