@@ -86,7 +86,9 @@ def _format(result: dict) -> str:
     if check:
         lines.append(f"time-domain check (direct optimum, {check['trims']} trims, "
                      f"{check['converged']} converged): {check['fuel_used_kg']:.1f} kg flown "
-                     f"vs {check['predicted_fuel_used_kg']:.1f} kg predicted")
+                     f"vs {check['predicted_fuel_used_kg']:.1f} kg predicted"
+                     + (f" ({check['predicted_with_turns_kg']:.1f} kg with its turns' lift)"
+                        if check.get("predicted_with_turns_kg") is not None else ""))
     elif result["simulation_message"]:
         lines.append(result["simulation_message"])
     seconds = result["seconds"]

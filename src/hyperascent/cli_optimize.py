@@ -158,8 +158,13 @@ def _normal_balance(trajectory, surrogate) -> dict:
     fuel = balance.fuel_used
     return {"normal_balance_fuel_kg": float(fuel) if math.isfinite(fuel) else None,
             "normal_balance_uncovered_nodes": int(np.count_nonzero(~balance.covered)),
-            "normal_balance_mass_ratio": [float(balance.mass_ratio.min()),
-                                          float(balance.mass_ratio.max())]}
+            "normal_balance_mass_ratio": _range(balance.mass_ratio)}
+
+
+def _range(values) -> list | None:
+    """[least, largest] of the finite values, None if there are none."""
+    finite = np.asarray(values, dtype=float)[np.isfinite(values)]
+    return [float(finite.min()), float(finite.max())] if finite.size else None
 
 
 def _failed_row(name, nodes, error) -> dict:

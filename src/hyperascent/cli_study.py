@@ -104,6 +104,12 @@ def _format(result: dict) -> str:
     for path, row in result.get("free_altitude", {}).items():
         shown = (f"{row['fuel_used_kg']:10.1f} {row['time_s']:9.1f}"
                  if row["fuel_used_kg"] is not None else row["message"])
+        if row["fuel_used_kg"] is not None and "nodes_off_the_map" in row:
+            turns = row["fuel_with_turns_kg"]
+            shown += (f"  with its turns' lift {turns:.1f} kg" if turns is not None else
+                      f"  its turns off the map at {row['nodes_off_the_map']} nodes")
+            if row["mass_ratio_range"]:
+                shown += " (ν {:.3f}-{:.3f})".format(*row["mass_ratio_range"])
         lines.append(f"{'free':>8s} {'':6s}  {'free altitude ' + path:30s} {shown}")
     best = result["best"]
     if best:
@@ -114,7 +120,9 @@ def _format(result: dict) -> str:
         lines.append(f"time-domain check at q = {check['dynamic_pressure_Pa'] / 1e3:g} kPa "
                      f"({check['trims']} trims, {check['converged']} converged): "
                      f"{check['fuel_used_kg']:.1f} kg flown against "
-                     f"{check['predicted_fuel_used_kg']:.1f} kg predicted")
+                     f"{check['predicted_fuel_used_kg']:.1f} kg predicted"
+                     + (f" ({check['predicted_with_turns_kg']:.1f} kg with its turns' lift)"
+                        if check.get("predicted_with_turns_kg") is not None else ""))
     elif result["simulation_message"]:
         lines.append(result["simulation_message"])
     if result["paper"]:

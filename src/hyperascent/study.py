@@ -166,22 +166,33 @@ def _say(progress: bool, words: str) -> None:
 
 def _simulate(vehicle, surrogate, grid: StudyGrid, best, force_settings, progress: bool,
               trim_function):
-    """Fly the best ascent's direct optimum on ``simulation_nodes`` nodes; (simulation, message)."""
+    """Fly the best ascent's direct optimum on ``simulation_nodes`` nodes.
+
+    Returns (simulation, message, the schedule's fuel priced with its own turns [kg]
+    by :func:`~hyperascent.trajectory.normal_balance.normal_balance`, or None).
+    """
+    from hyperascent.trajectory.normal_balance import normal_balance
     from hyperascent.trajectory.optimize import optimize_ascent
     from hyperascent.trajectory.simulate import simulate
 
     if grid.simulation_nodes == 0:
-        return None, "The time-domain check was not asked for (grid.simulation_nodes = 0)."
+        return None, "The time-domain check was not asked for (grid.simulation_nodes = 0).", None
     if best is None:
-        return None, "The time-domain check could not run: no optimum to fly."
+        return None, "The time-domain check could not run: no optimum to fly.", None
     try:
         schedule = optimize_ascent(surrogate, grid.mach[0], grid.mach[-1], best.dynamic_pressure,
                                    best.fuel_fraction_start, method="direct",
                                    nodes=grid.simulation_nodes, spacing=grid.spacing)
-        return simulate(vehicle, schedule, progress=progress, trim_function=trim_function,
-                        force_settings=force_settings), ""
+        flown = simulate(vehicle, schedule, progress=progress, trim_function=trim_function,
+                         force_settings=force_settings)
     except HyperAscentError as error:
-        return None, f"The time-domain check could not run: {error}"
+        return None, f"The time-domain check could not run: {error}", None
+    try:
+        turns = normal_balance(schedule, surrogate,
+                               empty_mass=vehicle.mass_properties(0.0).mass).fuel_used
+    except HyperAscentError:
+        turns = math.nan
+    return flown, "", (float(turns) if math.isfinite(turns) else None)
 
 
 def _best(runs):
@@ -191,15 +202,38 @@ def _best(runs):
     return min(best_by_pressure(runs), key=lambda r: r.fuel_used, default=None)
 
 
-def _free_row(trajectory, message: str) -> dict:
+def _free_row(trajectory, message: str, surrogate=None, empty_mass=None) -> dict:
     if trajectory is None:
         return {"fuel_used_kg": None, "time_s": None, "message": message}
-    return {"fuel_used_kg": float(trajectory.fuel_used), "time_s": float(trajectory.total_time),
-            "dynamic_pressure_Pa": [float(q) for q in trajectory.dynamic_pressure],
-            "mach": [float(m) for m in trajectory.mach], "message": trajectory.message}
+    row = {"fuel_used_kg": float(trajectory.fuel_used), "time_s": float(trajectory.total_time),
+           "dynamic_pressure_Pa": [float(q) for q in trajectory.dynamic_pressure],
+           "mach": [float(m) for m in trajectory.mach], "message": trajectory.message}
+    if surrogate is not None:
+        row.update(_with_turns(trajectory, surrogate, empty_mass))
+    return row
 
 
-def _summary(runs, best, simulation, message, seconds) -> dict:
+def _finite_range(values) -> list | None:
+    """[least, largest] of the finite values, None if there are none."""
+    finite = np.asarray(values, dtype=float)[np.isfinite(values)]
+    return [float(finite.min()), float(finite.max())] if finite.size else None
+
+
+def _with_turns(trajectory, surrogate, empty_mass) -> dict:
+    """Price the path with its own turns' lift (:mod:`~hyperascent.trajectory.normal_balance`)."""
+    from hyperascent.trajectory.normal_balance import normal_balance
+
+    try:
+        balance = normal_balance(trajectory, surrogate, empty_mass=empty_mass)
+    except HyperAscentError as error:
+        return {"fuel_with_turns_kg": None, "turns_message": str(error)}
+    fuel = balance.fuel_used
+    return {"fuel_with_turns_kg": float(fuel) if math.isfinite(fuel) else None,
+            "mass_ratio_range": _finite_range(balance.mass_ratio),
+            "nodes_off_the_map": int(np.count_nonzero(~balance.covered))}
+
+
+def _summary(runs, best, simulation, message, seconds, with_turns=None) -> dict:
     methods = [{"label": run.label, "method": run.method,
                 "dynamic_pressure_Pa": run.dynamic_pressure,
                 "fuel_fraction_start": run.fuel_fraction_start, "fuel_used_kg": run.fuel_used,
@@ -208,6 +242,7 @@ def _summary(runs, best, simulation, message, seconds) -> dict:
     if simulation is not None:
         check = {"fuel_used_kg": simulation.fuel_used,
                  "predicted_fuel_used_kg": simulation.predicted_fuel_used,
+                 "predicted_with_turns_kg": with_turns,
                  "time_s": simulation.total_time,
                  "predicted_time_s": simulation.predicted_total_time,
                  "dynamic_pressure_Pa": best.dynamic_pressure,
@@ -357,8 +392,8 @@ def run_ascent_study(out_dir, vehicle="max1a", grid: StudyGrid = DEMO_GRID, *,
     _say(progress, f"3/4 time-domain check: the direct optimum{where} on "
                    f"{grid.simulation_nodes} nodes flown with {2 * grid.simulation_nodes - 1} "
                    "trims" if grid.simulation_nodes else "3/4 time-domain check: not asked for")
-    simulation, message = _simulate(vehicle, surrogate, grid, best, force_settings, progress,
-                                    trim_function)
+    simulation, message, with_turns = _simulate(vehicle, surrogate, grid, best, force_settings,
+                                                progress, trim_function)
     seconds["simulation"] = time.perf_counter() - start
 
     start = time.perf_counter()
@@ -403,11 +438,12 @@ def run_ascent_study(out_dir, vehicle="max1a", grid: StudyGrid = DEMO_GRID, *,
         "engine_mode": grid.engine_mode, "refine_envelope": grid.refine_envelope,
         "trims": counts.total, "trimmed": counts.trimmed,
         "seeded": seeded,
-        **_summary(runs, best, simulation, message, seconds),
+        **_summary(runs, best, simulation, message, seconds, with_turns),
     }
     if free:
-        result["free_altitude"] = {"A": _free_row(free_a, message_a),
-                                   "B": _free_row(free_b, message_b)}
+        empty = vehicle.mass_properties(0.0).mass
+        result["free_altitude"] = {"A": _free_row(free_a, message_a, surrogate, empty),
+                                   "B": _free_row(free_b, message_b, surrogate, empty)}
     result = _finite(result)  # NaN (a method that could not fly) -> None: strict JSON
     (out / "study.json").write_text(json.dumps(result, indent=2, allow_nan=False),
                                     encoding="utf-8")

@@ -13,7 +13,7 @@ per unit mass are the node's along *and* normal to its flight path
     κ = (a + g sin γ) / (a + g sin γ_q(a)),
 
 with the path's γ (``Trajectory.flight_path_angle``), γ̇ = a dγ/dV by
-:func:`numpy.gradient` (as :func:`~hyperascent.trajectory._free_gravity.turn_excess`),
+:func:`numpy.gradient` (second order at the ends too, ``edge_order=2``),
 g the US 1976 gravity at the node, γ_q and γ̇_q the constant-q climb's at the
 node's q (Eqs. 11 and 12) and m_e the empty mass. The same forces give the same
 trim, so that map point's fuel flow is the node's. Checked against full MAX-1B
@@ -39,10 +39,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hyperascent.errors import InputError, require_in_range
+from hyperascent.errors import ConvergenceError, InputError, require_in_range
 from hyperascent.flight.constant_q import flight_path_angle
 from hyperascent.trajectory._free_gravity import gravity
-from hyperascent.trajectory._free_normal import normal_equivalent
+from hyperascent.trajectory._free_normal import free_fall_normal, normal_equivalent
 from hyperascent.trajectory.fuel import fuel_history
 
 __all__ = ["ACCELERATION_REACH", "NormalBalance", "normal_balance"]
@@ -55,7 +55,10 @@ class NormalBalance:
     Attributes
     ----------
     mass_ratio : numpy.ndarray
-        ν at each node [-]: 1 on the map's own turn, > 1 a pull-up beyond it.
+        ν at each node [-]: 1 on the map's own turn, > 1 a pull-up beyond it;
+        NaN where the path pushes over past weightlessness (V γ̇ + n_0 <= 0: it
+        needs negative lift, which no map point has) or where the fixed point for ν
+        does not settle; such a node is not covered.
     flight_path_rate : numpy.ndarray
         The path's γ̇ = a dγ/dV [rad/s].
     acceleration : numpy.ndarray
@@ -197,44 +200,55 @@ def normal_balance(trajectory, model, *, empty_mass: float | None = None,
                                     low_inclusive=False, unit="m/s^2"), dtype=float)
     mach, q = np.asarray(t.mach, dtype=float), np.asarray(t.dynamic_pressure, dtype=float)
     gamma = np.asarray(t.flight_path_angle, dtype=float)
-    rate = a * np.gradient(gamma, speed)
+    rate = a * np.gradient(gamma, speed, edge_order=2 if speed.size > 2 else 1)
     g = gravity(altitude)
     factor = (a + g * np.sin(gamma)) / (a + g * np.sin(flight_path_angle(speed, a, q)))
     capacity = float(model.fuel_capacity)
 
-    def equivalent(fraction):
-        return normal_equivalent(mach, speed, altitude, q, a, factor, gamma, rate, fraction,
-                                 m_e, capacity)
+    # a push-over past weightlessness (V γ̇ + n_0 <= 0) needs negative lift: no map point
+    lifting = speed * rate + free_fall_normal(mach, altitude, gamma) > 0.0
+    ratio, a_eq = np.full(mach.shape, np.nan), np.full(mach.shape, np.nan)
+    for i in np.flatnonzero(lifting):
+        try:
+            eq = normal_equivalent(mach[i], speed[i], altitude[i], q[i], a[i], factor[i],
+                                   gamma[i], rate[i], 0.0, m_e, capacity)
+        except ConvergenceError:  # a turn so sharp that ν has no settled value: off the map
+            lifting[i] = False
+            continue
+        ratio[i], a_eq[i] = float(eq.mass_ratio), float(eq.acceleration)
 
-    eq = equivalent(np.asarray(t.fuel_fraction, dtype=float))
-    fraction, total = eq.fuel_fraction, float("nan")
-    covered = pricing.covered(fraction, eq.acceleration)
+    def equivalent_fraction(f):
+        return ratio * f + (ratio - 1.0) * m_e / capacity
+
+    fraction, total = equivalent_fraction(np.asarray(t.fuel_fraction, dtype=float)), math.nan
+    covered = lifting & pricing.covered(fraction, a_eq)
     flow = np.full(mach.shape, np.nan)
     if covered.all():
-        ratio = eq.mass_ratio
         node = {float(v): i for i, v in enumerate(speed)}
 
         def node_flow(v, _a, f):
             i = node[float(v)]
             f_eq = ratio[i] * f + (ratio[i] - 1.0) * m_e / capacity
-            return float(pricing.flow(mach[i], eq.acceleration[i], f_eq, q[i]))
+            return float(pricing.flow(mach[i], a_eq[i], f_eq, q[i]))
 
         history = fuel_history(speed, a, node_flow,
                                fuel_fraction_start=float(t.fuel_fraction[0]),
                                tank_mass=capacity)
-        fraction = ratio * history.fuel_fraction + (ratio - 1.0) * m_e / capacity
-        covered = pricing.covered(fraction, eq.acceleration)
+        fraction = equivalent_fraction(history.fuel_fraction)
+        covered = pricing.covered(fraction, a_eq)
         flow[covered] = history.fuel_mass_flow[covered]
         if covered.all():
             total = history.total_fuel
     elif covered.any():
-        flow[covered] = pricing.flow(mach[covered], eq.acceleration[covered],
-                                     fraction[covered], q[covered])
-    return NormalBalance(mass_ratio=eq.mass_ratio, flight_path_rate=rate,
-                         acceleration=eq.acceleration, fuel_fraction=fraction,
+        flow[covered] = pricing.flow(mach[covered], a_eq[covered], fraction[covered],
+                                     q[covered])
+    margin = np.full(mach.shape, np.nan)
+    if lifting.any():
+        margin[lifting] = pricing.envelope_margin(mach[lifting], a_eq[lifting],
+                                                  fraction[lifting], q[lifting])
+    return NormalBalance(mass_ratio=ratio, flight_path_rate=rate,
+                         acceleration=a_eq, fuel_fraction=fraction,
                          fuel_fraction_extension=pricing.extension(fraction),
-                         covered=covered,
-                         envelope_margin=pricing.envelope_margin(mach, eq.acceleration,
-                                                                 fraction, q),
+                         covered=covered, envelope_margin=margin,
                          fuel_mass_flow=flow, fuel_used=total,
                          tangential_fuel_used=float(t.fuel_used))

@@ -25,6 +25,13 @@ V = M a(h(q, M)) (US 1976, a the speed of sound); for a free-altitude
 schedule the altitude and dynamic pressure are interpolated in speed from the
 schedule and the flight-path angle is the schedule's.
 
+Each trim flies the schedule's own turn, γ̇ = a dγ/dV of its flight-path
+angles (``own_turn``). A schedule whose a changes turns even at constant q:
+there sin γ = a (dh/dV)_q / V, so γ̇ = γ̇_q + (ȧ / a) tan γ, and Eq. (12),
+which the maps' trims fly, has ȧ = 0. The surrogate's prediction leaves that
+lift out; :func:`~hyperascent.trajectory.normal_balance.normal_balance` puts it
+back (MAX-1B's optima: +0.3 %).
+
 The result sets the trimmed fuel flows beside the surrogate's at the nodes
 and the simulated fuel and time beside the schedule's predictions. Where a
 trim fails (a schedule on a surrogate's envelope can ask for more than the
@@ -144,8 +151,8 @@ def _check(trajectory) -> None:
 
 
 def simulate(vehicle, trajectory, *, trim_function: Callable | None = None,
-             constant_dynamic_pressure: bool | None = None, progress: bool = False,
-             **trim_options) -> Simulation:
+             constant_dynamic_pressure: bool | None = None, own_turn: bool = True,
+             progress: bool = False, **trim_options) -> Simulation:
     """Fly ``trajectory`` in time with the full vehicle model, trimming at every sample.
 
     Parameters
@@ -164,6 +171,14 @@ def simulate(vehicle, trajectory, *, trim_function: Callable | None = None,
         Fly at the schedule's one dynamic pressure (the flight-path angle then
         follows Eq. 11 inside the trim); default: True when every node has the
         same dynamic pressure. Otherwise q, h and γ are interpolated in speed.
+    own_turn : bool, optional
+        Trim on the schedule's own turn (default): γ̇ = a dγ/dV of its
+        flight-path angles (:func:`numpy.gradient`, second order at the nodes, as
+        :func:`~hyperascent.trajectory.normal_balance.normal_balance`; the
+        segment's chord at its midpoint). A schedule whose a changes turns
+        even at constant q (sin γ = a (dh/dV)_q / V), and its lift is drag the
+        engine must overcome. False: the map's turn, Eq. (12) at constant a, as
+        the surrogate's trims have it (the check before session 22).
     progress : bool
         Print one line per trim to stderr.
     **trim_options
@@ -187,14 +202,17 @@ def simulate(vehicle, trajectory, *, trim_function: Callable | None = None,
 
     samples = []
     previous = None
+    angle = np.asarray(trajectory.flight_path_angle, dtype=float)
+    node_slope = np.gradient(angle, speed, edge_order=2 if speed.size > 2 else 1)  # dγ/dV
 
-    def fly(t, v, a, fuel_fraction, node):
+    def fly(t, v, a, fuel_fraction, node, slope):
         nonlocal previous
         q = float(q_nodes[0]) if constant_dynamic_pressure else float(np.interp(v, speed, q_nodes))
         options = dict(trim_options)
         if not constant_dynamic_pressure:
-            options["flight_path_angle"] = float(
-                np.interp(v, speed, np.asarray(trajectory.flight_path_angle, dtype=float)))
+            options["flight_path_angle"] = float(np.interp(v, speed, angle))
+        if own_turn:
+            options.setdefault("flight_path_rate", float(a * slope))
         mach = mach_for_speed(v, q)
         result = trim_function(vehicle, mach=mach, dynamic_pressure=q, acceleration=a,
                                fuel_fraction=float(np.clip(fuel_fraction, 0.0, 1.0)),
@@ -218,7 +236,7 @@ def simulate(vehicle, trajectory, *, trim_function: Callable | None = None,
 
     fuel = float(np.asarray(trajectory.fuel_fraction, dtype=float)[0]) * capacity
     t = 0.0
-    mdot_start = fly(t, speed[0], acceleration[0], fuel / capacity, True)
+    mdot_start = fly(t, speed[0], acceleration[0], fuel / capacity, True, node_slope[0])
     burnt, on_board = 0.0, fuel
     for i in range(speed.size - 1):
         dt = 2.0 * (speed[i + 1] - speed[i]) / (acceleration[i] + acceleration[i + 1])
@@ -226,11 +244,13 @@ def simulate(vehicle, trajectory, *, trim_function: Callable | None = None,
         v_mid = speed[i] + acceleration[i] * 0.5 * dt + 0.125 * (acceleration[i + 1]
                                                                  - acceleration[i]) * dt
         start = known(mdot_start, speed[i])
+        chord = (angle[i + 1] - angle[i]) / (speed[i + 1] - speed[i])
         mdot_mid = fly(t + 0.5 * dt, v_mid, a_mid, (on_board - 0.5 * dt * start) / capacity,
-                       False)
+                       False, chord)
         middle = known(mdot_mid, v_mid)
         predicted_end = on_board - 0.5 * dt * (start + middle)
-        mdot_end = fly(t + dt, speed[i + 1], acceleration[i + 1], predicted_end / capacity, True)
+        mdot_end = fly(t + dt, speed[i + 1], acceleration[i + 1], predicted_end / capacity, True,
+                       node_slope[i + 1])
         burnt += dt / 6.0 * (mdot_start + 4.0 * mdot_mid + mdot_end)
         on_board -= dt / 6.0 * (start + 4.0 * middle + known(mdot_end, speed[i + 1]))
         t += dt

@@ -114,7 +114,10 @@ def _log(line: str) -> int:
 
 
 def toy_trim(vehicle, mach, dynamic_pressure, acceleration=0.0, fuel_fraction=1.0, *,
-             initial=None, settings=None, force_settings=None):
+             initial=None, settings=None, force_settings=None, flight_path_angle=None,
+             flight_path_rate=None):
+    # the toy's fuel flow does not depend on the turn (flight_path_angle, flight_path_rate:
+    # accepted as the real trim's, which ha.simulate passes along)
     kill_after = os.environ.get("MAP_TOY_KILL_AFTER")
     path = os.environ.get("MAP_TOY_CALLS")
     if kill_after and path and os.path.exists(path):

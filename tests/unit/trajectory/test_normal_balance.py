@@ -89,7 +89,7 @@ def test_a_turning_path_burns_what_its_own_forces_need(surrogate):
     a = np.array([1.0, 1.5, 2.5, 3.0, 2.0])
     path = _trajectory(q, a, 0.5)
     gamma, speed, altitude = path.flight_path_angle, path.speed, path.altitude
-    rate = a * np.gradient(gamma, speed)
+    rate = a * np.gradient(gamma, speed, edge_order=2)
     normal = speed * rate + free_fall_normal(MACH, altitude, gamma)
     tangential = a + gravity(altitude) * np.sin(gamma)
     node = {float(v): i for i, v in enumerate(speed)}
@@ -147,7 +147,8 @@ def test_a_pull_up_from_the_top_of_the_map_needs_the_reach(surrogate):
     # the synthetic fuel flow is linear in the mass, so the first-order extension is exact
     mass = EMPTY + reached.fuel_fraction * CAPACITY
     speed, altitude, gamma = path.speed, path.altitude, path.flight_path_angle
-    normal = speed * a * np.gradient(gamma, speed) + free_fall_normal(MACH, altitude, gamma)
+    normal = (speed * a * np.gradient(gamma, speed, edge_order=2)
+              + free_fall_normal(MACH, altitude, gamma))
     force_t = mass / reached.mass_ratio * (a + gravity(altitude) * np.sin(gamma))
     assert reached.fuel_mass_flow == pytest.approx(
         _flow(force_t, mass / reached.mass_ratio * normal), rel=2e-6)
@@ -163,18 +164,22 @@ def test_bad_masses_and_reaches_are_named(surrogate, keyword, value, field):
         normal_balance(path, surrogate, **keyword)
 
 
-def test_max1b_optimum_at_100_kpa_pays_for_its_rising_acceleration():
-    """The shipped refined MAX-1B map: a rises 3 -> 8.6 m/s^2, so γ rises and the
-    constant-q path pulls up beyond the map's turn. Measured (session 22): ν up to
-    1.057, +0.30 % fuel (1892.6 -> 1898.3 kg), envelope margin down to -0.05 m/s^2."""
+def _max1b_optimum():
     from pathlib import Path
 
     from hyperascent.maps import load_map
 
     data = Path(__file__).resolve().parents[3] / "examples" / "data"
     model = Surrogate.from_map(load_map(data / "max1b_refined_q50-100_mach4.5-7.nc"))
-    path = optimize_ascent(model, 4.5, 7.0, 100e3, 0.5, nodes=26)
-    balance = normal_balance(path, model, empty_mass=EMPTY)
+    return model, optimize_ascent(model, 4.5, 7.0, 100e3, 0.5, nodes=26)
+
+
+def test_max1b_optimum_at_100_kpa_pays_for_its_rising_acceleration():
+    """The shipped refined MAX-1B map: a rises 3 -> 8.6 m/s^2, so γ rises and the
+    constant-q path pulls up beyond the map's turn. Measured (session 22): ν up to
+    1.057, +0.30 % fuel (1892.6 -> 1898.3 kg), envelope margin down to -0.05 m/s^2."""
+    model, path = _max1b_optimum()
+    balance = normal_balance(path, model)  # m_e from the MAX-1B preset of the map's hash
     assert balance.covered.all()
     assert 1.0 < balance.mass_ratio.min() and 1.03 < balance.mass_ratio.max() < 1.1
     assert 0.001 < balance.change < 0.006
@@ -188,3 +193,42 @@ def test_the_empty_mass_defaults_to_the_models(surrogate):
     with pytest.raises(InputError, match="empty_mass") as error:
         normal_balance(path, surrogate)
     assert error.value.name == "empty_mass"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("node", "measured"), [(8, 5.88e-3), (20, 1.97e-3)])
+def test_max1b_optimum_re_trimmed_on_its_own_turn(node, measured):
+    """The full MAX-1B trimmed at a node of the 100 kPa optimum twice: on the map's
+    constant-a turn and on the path's own (γ̇ = a dγ/dV). The normal balance's
+    surrogate ratio predicts the fuel-flow ratio to 0.1 percentage point (measured:
+    +0.588 % trimmed against +0.541 % predicted at Mach 5.31, +0.197 % against
+    +0.155 % at Mach 6.51). Node 4 (Mach 4.91, on the envelope, ν = 1.057) does not
+    trim on its own turn at all (engine limit at ER 0.594), as its negative envelope
+    margin says. About 40 and 160 s."""
+    from hyperascent.flight.trim import trim
+    from hyperascent.vehicle import load_vehicle
+
+    model, path = _max1b_optimum()
+    balance = normal_balance(path, model)
+    vehicle = load_vehicle("max1b")
+    args = (vehicle, path.mach[node], path.dynamic_pressure[node], path.acceleration[node],
+            path.fuel_fraction[node])
+    own = trim(*args, flight_path_angle=float(path.flight_path_angle[node]),
+               flight_path_rate=float(balance.flight_path_rate[node]))
+    base = trim(*args)
+    assert own.converged and base.converged
+    trimmed = own.fuel_mass_flow / base.fuel_mass_flow - 1.0
+    predicted = balance.fuel_mass_flow[node] / path.fuel_mass_flow[node] - 1.0
+    assert trimmed == pytest.approx(measured, abs=2e-4)
+    assert predicted == pytest.approx(trimmed, abs=1e-3)
+
+
+def test_a_push_over_past_weightlessness_is_off_the_map_not_an_error(surrogate):
+    """A dive from 50 to 100 kPa over one Mach step at 10 m/s^2: V γ̇ + n_0 < 0 at its start."""
+    q = np.array([50e3, 50e3, 100e3, 100e3, 100e3])
+    path = _trajectory(q, np.full(5, 10.0), 0.5)
+    balance = normal_balance(path, surrogate, empty_mass=EMPTY)
+    negative = np.isnan(balance.mass_ratio)
+    assert negative.any() and not balance.covered[negative].any()
+    assert np.isnan(balance.fuel_used)
+    assert np.all(balance.mass_ratio[~negative] > 0.0)

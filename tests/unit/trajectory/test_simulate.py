@@ -183,3 +183,47 @@ def test_simulate_with_the_real_trim_on_a_short_schedule():
     sim = simulate(vehicle, schedule([v0, v0 + 20.0], 0.5), progress=False)
     assert sim.all_converged
     assert sim.fuel_used == pytest.approx(np.mean(sim.fuel_mass_flow) * sim.total_time, rel=0.02)
+
+
+def _constant_q_schedule(mach, acceleration):
+    """Nodes on the 100 kPa path with γ from Eq. (11), as the optimisers build them."""
+    from hyperascent.flight.constant_q import flight_path_angle
+    from hyperascent.trajectory._optimize_path import speed_and_altitude
+
+    speed, altitude = speed_and_altitude(Q, np.asarray(mach, dtype=float))
+    traj = schedule(speed, acceleration)
+    traj.altitude = altitude
+    traj.flight_path_angle = flight_path_angle(speed, traj.acceleration, Q)
+    return traj
+
+
+def test_the_trims_fly_the_schedule_s_own_turn():
+    """γ̇ = γ̇_q(a) + (ȧ / a) tan γ at constant q (sin γ = a (dh/dV)_q / V, differentiated
+    in time): with a rising linearly in time on each segment, the midpoints' rate is
+    this with ȧ the segment's slope, to the chord's O(ΔV²); at constant a it is Eq. (12)."""
+    from hyperascent.flight.constant_q import flight_path_angle, flight_path_rate
+
+    mach = np.linspace(7.0, 8.0, 41)
+    steady = _constant_q_schedule(mach, 2.0)
+    trim = quadratic_trim()
+    flown = simulate(FakeVehicle(), steady, trim_function=trim)
+    rates = np.array([call[4]["flight_path_rate"] for call in trim.calls])
+    expected = flight_path_rate(flown.speed, flown.acceleration, Q)
+    assert rates == pytest.approx(expected, rel=1e-4)
+
+    rising = _constant_q_schedule(mach, np.linspace(1.0, 3.0, mach.size))
+    trim = quadratic_trim()
+    flown = simulate(FakeVehicle(), rising, trim_function=trim)
+    rates = np.array([call[4]["flight_path_rate"] for call in trim.calls])
+    mid = ~flown.is_node
+    dt = np.diff(rising.time)
+    slope = np.diff(rising.acceleration) / dt  # ȧ on each segment [m/s^3]
+    a, v = flown.acceleration[mid], flown.speed[mid]
+    gamma = flight_path_angle(v, a, Q)
+    expected = flight_path_rate(v, a, Q) + slope / a * np.tan(gamma)
+    assert rates[mid] == pytest.approx(expected, rel=1e-4)
+    assert np.all(rates[mid] > 1.2 * flight_path_rate(v, a, Q))  # the ȧ term is no rounding
+
+    trim = quadratic_trim()
+    simulate(FakeVehicle(), rising, trim_function=trim, own_turn=False)
+    assert all("flight_path_rate" not in call[4] for call in trim.calls)  # Eq. (12) in the trim
