@@ -29,6 +29,8 @@ C0, C1, C2, K = 2.0, 0.6, 0.25, 0.3
 A_MAX = 4.0
 #: Tank capacity written into the map [kg].
 CAPACITY = 2.0e4
+#: Empty mass of the normal-balance benchmark: MAX-1A's (Table 1) [kg].
+EMPTY_MASS = 19300.0
 
 
 def fuel_flow(acceleration, fuel_fraction):
@@ -165,6 +167,12 @@ def run_trajectory_benchmarks(repeats: int = 3, nodes: int = 50) -> list[dict]:
                          **timing, "per_second": 1.0 / timing["median"],
                          "fuel_used": float(trajectories["free", method, solver].fuel_used)})
     best = trajectories["direct"]
+    from hyperascent.trajectory.normal_balance import normal_balance
+
+    balance = time_call(lambda: normal_balance(best, surrogate, empty_mass=EMPTY_MASS),
+                        repeats=repeats)
+    results.append({"name": f"normal_balance of the direct optimum, n = {nodes}", **balance,
+                    "per_second": 1.0 / balance["median"]})
     sim = time_call(lambda: simulate(TankOnly(), best, trim_function=closed_form_trim),
                     repeats=repeats)
     results.append({"name": f"simulate (closed-form trims, {2 * nodes - 1} samples)", **sim,
