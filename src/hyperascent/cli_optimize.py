@@ -352,8 +352,8 @@ def _write_and_print(args, surrogate, mach_start, mach_end, q, rows, best, metho
               f"{'yes' if row['converged'] else 'no: ' + row['message'][:60]}")
     if balanced:
         print("with turns: the nodes priced at the map points that hold their own turns "
-              "(hyperascent.trajectory.normal_balance); off the map: a node's equivalent fuel "
-              "fraction lies past the map's")
+              "(hyperascent.trajectory.normal_balance); off the map: a node's equivalent "
+              "point lies past what the map holds")
     if q == "free":
         free = _free_path_row(rows)
         print("free-altitude q at the nodes [kPa]: "

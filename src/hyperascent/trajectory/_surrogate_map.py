@@ -11,6 +11,7 @@ dropped), so that the surrogate never extrapolates past the data.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -73,14 +74,16 @@ def _empty_mass(ds, empty_mass) -> float:
         return value
     if stored is not None:
         return float(stored)
+    return _preset_empty_masses().get(ds.attrs.get("vehicle_file_hash"), math.nan)
+
+
+@functools.lru_cache(maxsize=1)
+def _preset_empty_masses() -> dict:
+    """Vehicle-file hash -> empty mass [kg] of each preset (read once)."""
     from hyperascent.vehicle.vehicle import PRESETS, Vehicle
 
-    digest = ds.attrs.get("vehicle_file_hash")
-    for name in PRESETS:
-        vehicle = Vehicle.from_preset(name)
-        if digest is not None and vehicle.file_hash == digest:
-            return float(vehicle.mass_properties(0.0).mass)
-    return math.nan
+    vehicles = [Vehicle.from_preset(name) for name in PRESETS]
+    return {v.file_hash: float(v.mass_properties(0.0).mass) for v in vehicles}
 
 
 def _point_modes(ds, status: np.ndarray) -> np.ndarray:

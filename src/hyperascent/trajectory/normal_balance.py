@@ -62,7 +62,7 @@ class NormalBalance:
     flight_path_rate : numpy.ndarray
         The path's γ̇ = a dγ/dV [rad/s].
     acceleration : numpy.ndarray
-        a' of the equivalent map point [m/s^2].
+        a' of the equivalent map point [m/s^2] (NaN where ν is).
     fuel_fraction : numpy.ndarray
         f' of the equivalent map point [-], with the fuel on board of the
         re-marched history if every node is covered, else of the trajectory.
