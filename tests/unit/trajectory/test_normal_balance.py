@@ -17,6 +17,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from hyperascent.errors import InputError
 from hyperascent.flight.constant_q import flight_path_angle
@@ -142,6 +144,9 @@ def test_a_pull_up_from_the_top_of_the_map_needs_the_reach(surrogate):
     assert np.isnan(balance.fuel_used) and np.isnan(balance.fuel_mass_flow[pulled]).all()
     assert balance.fuel_fraction_extension[pulled] == pytest.approx(
         balance.fuel_fraction[pulled] - 1.0)
+    # not re-marched: f' is of the trajectory's own f = 1, the map point's mass ν times its
+    assert EMPTY + balance.fuel_fraction * CAPACITY == pytest.approx(
+        balance.mass_ratio * (EMPTY + CAPACITY), rel=1e-12)
     reached = normal_balance(path, surrogate, empty_mass=EMPTY, fuel_fraction_reach=0.2)
     assert reached.covered.all() and math.isfinite(reached.fuel_used)
     # the synthetic fuel flow is linear in the mass, so the first-order extension is exact
@@ -232,3 +237,29 @@ def test_a_push_over_past_weightlessness_is_off_the_map_not_an_error(surrogate):
     assert negative.any() and not balance.covered[negative].any()
     assert np.isnan(balance.fuel_used)
     assert np.all(balance.mass_ratio[~negative] > 0.0)
+
+
+@settings(max_examples=25, deadline=None)
+@given(q_nodes=st.lists(st.sampled_from(Q_LINES), min_size=5, max_size=5),
+       a_nodes=st.lists(st.floats(0.5, 4.5), min_size=5, max_size=5),
+       start=st.floats(0.2, 0.8))
+def test_each_equivalent_point_has_the_node_s_forces(surrogate, q_nodes, a_nodes, start):
+    """Invariants at every node with a ν: its map point's tangential force is the node's,
+    m' (a' + g sin γ_q(a')) = m (a + g sin γ) with m' = ν m; and where the fuel is not
+    re-marched (a node off the map, here reach 0), f' = ν f + (ν − 1) m_e / C of the
+    trajectory's own f: the map point's mass m_e + f' C is ν times the node's."""
+    q, a = np.array(q_nodes), np.array(a_nodes)
+    path = _trajectory(q, a, start)
+    g = gravity(path.altitude)
+    for reach in (1.0, 0.0):
+        balance = normal_balance(path, surrogate, empty_mass=EMPTY, fuel_fraction_reach=reach)
+        nu = balance.mass_ratio
+        ok = np.isfinite(nu)
+        if not balance.covered.all():
+            mass = EMPTY + start * CAPACITY
+            assert EMPTY + balance.fuel_fraction[ok] * CAPACITY == pytest.approx(
+                nu[ok] * mass, rel=1e-12)
+        lhs = nu * (balance.acceleration + g * np.sin(flight_path_angle(
+            path.speed, balance.acceleration, q)))
+        rhs = a + g * np.sin(path.flight_path_angle)
+        assert lhs[ok] == pytest.approx(rhs[ok], rel=1e-9)
