@@ -19,8 +19,6 @@ import json
 import math
 from pathlib import Path
 
-import numpy as np
-
 from hyperascent.errors import HyperAscentError
 
 __all__ = ["add_optimize_parser"]
@@ -155,16 +153,10 @@ def _normal_balance(trajectory, surrogate) -> dict:
         balance = normal_balance(trajectory, surrogate)
     except HyperAscentError as error:
         return {"normal_balance_fuel_kg": None, "normal_balance_note": str(error)}
-    fuel = balance.fuel_used
+    fuel, span = balance.fuel_used, balance.mass_ratio_range
     return {"normal_balance_fuel_kg": float(fuel) if math.isfinite(fuel) else None,
-            "normal_balance_uncovered_nodes": int(np.count_nonzero(~balance.covered)),
-            "normal_balance_mass_ratio": _range(balance.mass_ratio)}
-
-
-def _range(values) -> list | None:
-    """[least, largest] of the finite values, None if there are none."""
-    finite = np.asarray(values, dtype=float)[np.isfinite(values)]
-    return [float(finite.min()), float(finite.max())] if finite.size else None
+            "normal_balance_uncovered_nodes": balance.nodes_off_the_map,
+            "normal_balance_mass_ratio": list(span) if span else None}
 
 
 def _failed_row(name, nodes, error) -> dict:

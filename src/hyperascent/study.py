@@ -213,12 +213,6 @@ def _free_row(trajectory, message: str, surrogate=None, empty_mass=None) -> dict
     return row
 
 
-def _finite_range(values) -> list | None:
-    """[least, largest] of the finite values, None if there are none."""
-    finite = np.asarray(values, dtype=float)[np.isfinite(values)]
-    return [float(finite.min()), float(finite.max())] if finite.size else None
-
-
 def _with_turns(trajectory, surrogate, empty_mass) -> dict:
     """Price the path with its own turns' lift (:mod:`~hyperascent.trajectory.normal_balance`)."""
     from hyperascent.trajectory.normal_balance import normal_balance
@@ -227,10 +221,10 @@ def _with_turns(trajectory, surrogate, empty_mass) -> dict:
         balance = normal_balance(trajectory, surrogate, empty_mass=empty_mass)
     except HyperAscentError as error:
         return {"fuel_with_turns_kg": None, "turns_message": str(error)}
-    fuel = balance.fuel_used
+    fuel, span = balance.fuel_used, balance.mass_ratio_range
     return {"fuel_with_turns_kg": float(fuel) if math.isfinite(fuel) else None,
-            "mass_ratio_range": _finite_range(balance.mass_ratio),
-            "nodes_off_the_map": int(np.count_nonzero(~balance.covered))}
+            "mass_ratio_range": list(span) if span else None,
+            "nodes_off_the_map": balance.nodes_off_the_map}
 
 
 def _summary(runs, best, simulation, message, seconds, with_turns=None) -> dict:

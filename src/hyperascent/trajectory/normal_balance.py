@@ -42,7 +42,7 @@ import numpy as np
 from hyperascent.errors import ConvergenceError, InputError, require_in_range
 from hyperascent.flight.constant_q import flight_path_angle
 from hyperascent.trajectory._free_gravity import gravity
-from hyperascent.trajectory._free_normal import free_fall_normal, normal_equivalent
+from hyperascent.trajectory._free_normal import normal_equivalent
 from hyperascent.trajectory.fuel import fuel_history
 
 __all__ = ["ACCELERATION_REACH", "NormalBalance", "normal_balance"]
@@ -101,6 +101,17 @@ class NormalBalance:
     def change(self) -> float:
         """Fuel with the normal balance over that without, less 1 [-] (NaN if not covered)."""
         return self.fuel_used / self.tangential_fuel_used - 1.0
+
+    @property
+    def mass_ratio_range(self) -> tuple[float, float] | None:
+        """(least, largest) finite ν [-]; None if no node has one."""
+        finite = self.mass_ratio[np.isfinite(self.mass_ratio)]
+        return (float(finite.min()), float(finite.max())) if finite.size else None
+
+    @property
+    def nodes_off_the_map(self) -> int:
+        """Nodes the model does not price (not ``covered``) [-]."""
+        return int(np.count_nonzero(~self.covered))
 
 
 #: How far past the model's acceleration axis a' may lie, as a share of the axis's span
@@ -205,20 +216,25 @@ def normal_balance(trajectory, model, *, empty_mass: float | None = None,
     factor = (a + g * np.sin(gamma)) / (a + g * np.sin(flight_path_angle(speed, a, q)))
     capacity = float(model.fuel_capacity)
 
-    # a push-over past weightlessness (V γ̇ + n_0 <= 0) needs negative lift: no map point
-    lifting = speed * rate + free_fall_normal(mach, altitude, gamma) > 0.0
+    lifting = np.ones(mach.shape, dtype=bool)
     ratio, a_eq = np.full(mach.shape, np.nan), np.full(mach.shape, np.nan)
-    for i in np.flatnonzero(lifting):
+    for i in range(mach.size):
         try:
             eq = normal_equivalent(mach[i], speed[i], altitude[i], q[i], a[i], factor[i],
                                    gamma[i], rate[i], 0.0, m_e, capacity)
-        except ConvergenceError:  # a turn so sharp that ν has no settled value: off the map
+        except InputError as error:
+            if error.name != "flight_path_rate":
+                raise
+            lifting[i] = False  # a push-over past weightlessness needs negative lift
+            continue
+        except ConvergenceError:  # a turn so sharp that ν has no settled value
             lifting[i] = False
             continue
         ratio[i], a_eq[i] = float(eq.mass_ratio), float(eq.acceleration)
 
-    def equivalent_fraction(f):
-        return ratio * f + (ratio - 1.0) * m_e / capacity
+    def equivalent_fraction(f, node=slice(None)):
+        """Return f' = ν f + (ν − 1) m_e / C at node(s) ``node`` [-]."""
+        return ratio[node] * f + (ratio[node] - 1.0) * m_e / capacity
 
     fraction, total = equivalent_fraction(np.asarray(t.fuel_fraction, dtype=float)), math.nan
     covered = lifting & pricing.covered(fraction, a_eq)
@@ -228,8 +244,7 @@ def normal_balance(trajectory, model, *, empty_mass: float | None = None,
 
         def node_flow(v, _a, f):
             i = node[float(v)]
-            f_eq = ratio[i] * f + (ratio[i] - 1.0) * m_e / capacity
-            return float(pricing.flow(mach[i], a_eq[i], f_eq, q[i]))
+            return float(pricing.flow(mach[i], a_eq[i], equivalent_fraction(f, i), q[i]))
 
         history = fuel_history(speed, a, node_flow,
                                fuel_fraction_start=float(t.fuel_fraction[0]),
