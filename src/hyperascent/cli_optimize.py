@@ -97,6 +97,12 @@ def _checked(args) -> dict:
             raise OptimizeCommandError(f"{option} {value:g}: only with --q-kpa free")
         if value is not None and not (math.isfinite(value) and value > 0.0):
             raise OptimizeCommandError(f"{option} {value:g}: a dynamic pressure > 0 kPa")
+    if args.own_turn and q == "free":
+        raise OptimizeCommandError("--own-turn: only at a constant --q-kpa (a free path's turns "
+                                   "are priced afterwards, in the 'with turns' column)")
+    if args.own_turn and args.solver != "slsqp":
+        raise OptimizeCommandError(f"--own-turn with --solver {args.solver}: the own-turn "
+                                   "direct method runs on slsqp")
     if args.no_climb_gravity and q != "free":
         raise OptimizeCommandError("--no-climb-gravity: only with --q-kpa free (at a constant "
                                    "q the path climbs as the map's trims did)")
@@ -245,12 +251,14 @@ def _command_optimize(args: argparse.Namespace) -> None:
 
 
 def _constant_q_runs(surrogate, mach_start, mach_end, q, args, methods, accelerations):
-    from hyperascent.trajectory.optimize import optimize_ascent
+    from hyperascent.trajectory.optimize import OWN_TURN_METHODS, optimize_ascent
 
     rows, best = [], None
     for method in methods:
         runs = ([(f"constant a = {a:g} m/s^2", {"acceleration": a}) for a in accelerations]
                 if method == "constant" else [(method, {})])
+        if args.own_turn and method in OWN_TURN_METHODS:
+            runs = [(f"{name} (own turn)", {**extra, "own_turn": True}) for name, extra in runs]
         for name, extra in runs:
             try:
                 trajectory = optimize_ascent(surrogate, mach_start, mach_end, q,
@@ -419,6 +427,11 @@ def add_optimize_parser(subparsers, parser_class=None) -> argparse.ArgumentParse
                         help="with --q-kpa free: take the map's fuel flow at a itself, not at "
                              "the constant-q acceleration with the same thrust on the path's "
                              "own flight-path angle, a + g (sin gamma - sin gamma_q)")
+    parser.add_argument("--own-turn", action="store_true",
+                        help="price the direct, max_acceleration and constant schedules on "
+                             "their own turns inside the solver (the normal balance; the "
+                             "direct method's end accelerations held at the map-turn "
+                             "optimum's); the other methods keep the map's turn")
     parser.add_argument("--convergence", metavar="N1,N2,...",
                         help="also optimise the first method at these node counts and print "
                         "the change, the observed order and Richardson's error estimate "

@@ -19,6 +19,7 @@ from scipy.optimize import minimize
 
 from hyperascent.errors import ConvergenceError, InputError
 from hyperascent.trajectory._optimize_problem import Problem
+from hyperascent.trajectory._optimize_turns import TurningProblem
 
 __all__ = ["best_of_starts", "direct_schedule", "start_schedules"]
 
@@ -72,14 +73,14 @@ def start_schedules(problem: Problem, envelope: np.ndarray, count: int, seed: in
     return starts[:count]
 
 
-def direct_schedule(problem: Problem, starts: list[np.ndarray], max_iterations: int = 200
-                    ) -> tuple[np.ndarray, bool, str]:
+def direct_schedule(problem: Problem | TurningProblem, starts: list[np.ndarray],
+                    max_iterations: int = 200) -> tuple[np.ndarray, bool, str]:
     """Return the best SLSQP optimum over ``starts``, projected onto the envelope.
 
     Parameters
     ----------
-    problem : Problem
-        The model on the nodes.
+    problem : Problem or TurningProblem
+        The model on the nodes (a ``TurningProblem``: each node priced on its own turn).
     starts : list of numpy.ndarray
         Starting schedules [m/s^2].
     max_iterations : int
@@ -97,9 +98,7 @@ def direct_schedule(problem: Problem, starts: list[np.ndarray], max_iterations: 
         Starts, successes and the spread of the optimum among converged starts.
     """
     n = problem.path.size
-    nodes = np.arange(n)
-    capacity = problem.capacity
-    bounds = list(zip(np.full(n, problem.min_acceleration), problem.acceleration_box(),
+    bounds = list(zip(*problem.acceleration_bounds(),
                       strict=True))
     cache = _Evaluations(problem)
     scale = max(float(cache.at(starts[0])[0].burnt[-1]), 1e-12) / n
@@ -111,12 +110,10 @@ def direct_schedule(problem: Problem, starts: list[np.ndarray], max_iterations: 
         return cache.at(a)[1][-1] / scale
 
     def margin(a):
-        return problem.envelope(nodes, cache.at(a)[0].fraction) - a
+        return problem.margin(a, cache.at(a)[0])
 
     def margin_jacobian(a):
-        profile, sens = cache.at(a)
-        slope = np.nan_to_num(problem.envelope_slope(nodes, profile.fraction))
-        return slope[:, None] * (-sens / capacity) - np.eye(n)
+        return problem.margin_jacobian(a, *cache.at(a))
 
     results, failure = [], None
     for start in starts:
@@ -125,7 +122,7 @@ def direct_schedule(problem: Problem, starts: list[np.ndarray], max_iterations: 
                              constraints=[{"type": "ineq", "fun": margin,
                                            "jac": margin_jacobian}],
                              options={"maxiter": max_iterations, "ftol": 1e-12})
-            projected = problem.follow_envelope(found.x, problem.min_acceleration)
+            projected = problem.project(found.x)
             used = float(problem.fuel_profile(projected).burnt[-1])
         except (ConvergenceError, InputError) as error:  # e.g. a query the model refuses
             failure = error

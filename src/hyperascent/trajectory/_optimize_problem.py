@@ -139,6 +139,10 @@ class Problem:
         return np.minimum(2.0 * np.maximum(np.max(box, axis=0), self.min_acceleration),
                           max(self.acceleration_ceiling, self.min_acceleration))
 
+    def acceleration_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """(a_min, :meth:`acceleration_box`) per node: the direct solvers' bounds [m/s^2]."""
+        return np.full(self.path.size, self.min_acceleration), self.acceleration_box()
+
     def fraction(self, burnt) -> np.ndarray:
         """Fuel on board f = f_1 − u / C [-] after burning ``burnt`` [kg]."""
         return self.fuel_fraction_start - np.asarray(burnt, dtype=float) / self.capacity
@@ -205,6 +209,21 @@ class Problem:
         up = np.minimum(f + _ENVELOPE_STEP, high)
         down = np.maximum(f - _ENVELOPE_STEP, low)
         return (self.envelope(node, up) - self.envelope(node, down)) / (up - down)
+
+    def margin(self, acceleration, profile: FuelProfile) -> np.ndarray:
+        """a_max(M_i, f_i, q_i) − a_i along a schedule and its fuel [m/s^2] (>= 0: feasible)."""
+        return self.envelope(np.arange(self.path.size), profile.fraction) \
+            - np.asarray(acceleration, dtype=float)
+
+    def margin_jacobian(self, acceleration, profile: FuelProfile, sens: np.ndarray
+                        ) -> np.ndarray:
+        """∂(margin_i)/∂a_j = ∂a_max/∂f_i (−S_ij / C) − δ_ij [-] (``sens``: :meth:`sensitivity`)."""
+        slope = np.nan_to_num(self.envelope_slope(np.arange(self.path.size), profile.fraction))
+        return slope[:, None] * (-sens / self.capacity) - np.eye(self.path.size)
+
+    def project(self, acceleration) -> np.ndarray:
+        """Put a schedule on the envelope where it lies above it (:meth:`follow_envelope`)."""
+        return self.follow_envelope(acceleration, self.min_acceleration)
 
     def checked_envelope(self, node: int, fraction: float) -> float:
         """Return the envelope at one node, refusing a node where no schedule is feasible."""

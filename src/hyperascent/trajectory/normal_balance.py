@@ -12,9 +12,12 @@ per unit mass are the node's along *and* normal to its flight path
     ν = (V γ̇ + n_0(γ)) / (V γ̇_q(a') + n_0(γ_q(a'))),
     κ = (a + g sin γ) / (a + g sin γ_q(a)),
 
-with the path's γ (``Trajectory.flight_path_angle``), γ̇ = a dγ/dV by
-:func:`numpy.gradient` (second order at the ends too, ``edge_order=2``),
-g the US 1976 gravity at the node, γ_q and γ̇_q the constant-q climb's at the
+with the path's γ (``Trajectory.flight_path_angle``), γ̇ = a dγ/dV by the
+centred chord (γ_i+1 − γ_i−1) / (V_i+1 − V_i−1), one-sided chords at the ends:
+the stencil consistent with Eq. (15)'s trapezoid (session 23,
+:mod:`~hyperascent.trajectory._turns`; until then :func:`numpy.gradient`, second
+order at the ends, whose end weights a direct optimiser exploited), g the US 1976
+gravity at the node, γ_q and γ̇_q the constant-q climb's at the
 node's q (Eqs. 11 and 12) and m_e the empty mass. The same forces give the same
 trim, so that map point's fuel flow is the node's. Checked against full MAX-1B
 trims in session 21: 0.015 % on turns of ±1–2 m/s² (ν 0.84–1.21), where the
@@ -43,6 +46,8 @@ from hyperascent.errors import ConvergenceError, InputError, require_in_range
 from hyperascent.flight.constant_q import flight_path_angle
 from hyperascent.trajectory._free_gravity import gravity
 from hyperascent.trajectory._free_normal import normal_equivalent
+from hyperascent.trajectory._turn_pricing import ACCELERATION_REACH, Pricing
+from hyperascent.trajectory._turns import chord_matrix
 from hyperascent.trajectory.fuel import fuel_history
 
 __all__ = ["ACCELERATION_REACH", "NormalBalance", "normal_balance"]
@@ -60,12 +65,13 @@ class NormalBalance:
         needs negative lift, which no map point has) or where the fixed point for ν
         does not settle; such a node is not covered.
     flight_path_rate : numpy.ndarray
-        The path's γ̇ = a dγ/dV [rad/s].
+        The path's γ̇ = a dγ/dV [rad/s] (the centred chord, module docstring).
     acceleration : numpy.ndarray
         a' of the equivalent map point [m/s^2] (NaN where ν is).
     fuel_fraction : numpy.ndarray
         f' of the equivalent map point [-], with the fuel on board of the
-        re-marched history if every node is covered, else of the trajectory.
+        re-marched history if every node is covered with the trajectory's own fuel
+        on board, else of the trajectory.
     fuel_fraction_extension : numpy.ndarray
         Its f' less the nearest fuel fraction the model has [-] (0 inside it).
     covered : numpy.ndarray
@@ -73,8 +79,8 @@ class NormalBalance:
         ``fuel_fraction_reach`` of its fuel fractions and a' within
         ``ACCELERATION_REACH`` of its acceleration axis, bool.
     envelope_margin : numpy.ndarray
-        a_max(M, f', q) − a' [m/s^2], a_max at the nearest fraction the model
-        has: negative where the turn needs more thrust than the map's trims
+        a_max(M, f', q) − a' [m/s^2], a_max to first order in f past the
+        fractions the model has: negative where the turn needs more thrust than the map's trims
         reached (a schedule on the envelope that pulls up), within the map's
         envelope resolution or beyond it.
     fuel_mass_flow : numpy.ndarray
@@ -83,7 +89,9 @@ class NormalBalance:
         Fuel burnt over the schedule with these fuel flows [kg], Eq. (15);
         NaN unless every node is covered.
     tangential_fuel_used : float
-        The trajectory's own ``fuel_used``: the tangential balance only [kg].
+        The fuel of the tangential balance only, each node at the map's own turn [kg]:
+        the trajectory's ``fuel_used``, or, for a trajectory priced on its own turns
+        (``Trajectory.own_turn``), Eq. (15) marched with the model at (κ a, f).
     """
 
     mass_ratio: np.ndarray
@@ -114,49 +122,6 @@ class NormalBalance:
         return int(np.count_nonzero(~self.covered))
 
 
-#: How far past the model's acceleration axis a' may lie, as a share of the axis's span
-#: [-]: priced to first order in a there. A schedule on the axis's top at the map's own
-#: turn has ν − 1 of the γ̇ stencil's error only (1e-4 at 21 nodes, a' = a / ν).
-ACCELERATION_REACH = 0.01
-
-
-class _Pricing:
-    """The model at equivalent points, extended linearly in f and a a little past its axes."""
-
-    def __init__(self, model, reach: float):
-        self.model = model
-        self.reach = reach
-        self.low, self.high = getattr(model, "fuel_fraction_range", (0.0, 1.0))
-        self.a_low, self.a_high = getattr(model, "acceleration_range", (0.0, math.inf))
-        self.a_reach = ACCELERATION_REACH * (self.a_high - self.a_low)
-
-    def extension(self, fraction):
-        """Return f' less the nearest fraction the model has [-]."""
-        return fraction - np.clip(fraction, self.low, self.high)
-
-    def covered(self, fraction, acceleration) -> np.ndarray:
-        """Whether f' and a' lie within reach of the model's axes, bool."""
-        past = acceleration - np.clip(acceleration, self.a_low, self.a_high)
-        return (np.abs(self.extension(fraction)) <= self.reach) & (np.abs(past) <= self.a_reach)
-
-    def envelope_margin(self, mach, acceleration, fraction, dynamic_pressure):
-        """a_max at the nearest fraction the model has, less a' [m/s^2]."""
-        nearest = np.clip(fraction, self.low, self.high)
-        return self.model.max_acceleration(mach, nearest, dynamic_pressure) - acceleration
-
-    def flow(self, mach, acceleration, fraction, dynamic_pressure):
-        """mdot_f at (a', f'), first order past the model's axes [kg/s]."""
-        f_near = np.clip(fraction, self.low, self.high)
-        a_near = np.clip(acceleration, self.a_low, self.a_high)
-        flow = self.model.fuel_mass_flow(mach, a_near, f_near, dynamic_pressure)
-        past_f, past_a = fraction - f_near, acceleration - a_near
-        if np.any(past_f != 0.0) or np.any(past_a != 0.0):
-            gradient = self.model.fuel_mass_flow_gradient(mach, a_near, f_near,
-                                                          dynamic_pressure)
-            flow = flow + gradient[1] * past_a + gradient[2] * past_f
-        return flow
-
-
 def normal_balance(trajectory, model, *, empty_mass: float | None = None,
                    fuel_fraction_reach: float = 0.1) -> NormalBalance:
     """Price a trajectory's nodes at the map points that hold their turns.
@@ -175,7 +140,7 @@ def normal_balance(trajectory, model, *, empty_mass: float | None = None,
     fuel_fraction_reach : float
         How far past the model's fuel fractions f' may lie [-], in [0, 1]: there
         the fuel flow is extended to first order in f (the model's ∂mdot/∂f at
-        its nearest fraction) and the envelope is taken at that fraction. A
+        its nearest fraction), and so is the envelope (its one-sided slope there). A
         start at the top of a map's fractions needs it for any pull-up at all
         (f' = ν f + (ν − 1) m_e / C > f). The default 0.1 is 2380 kg of MAX-1B's
         fuel, 7.6 % of its mass at half tanks; with a fuel flow quadratic in the
@@ -201,7 +166,7 @@ def normal_balance(trajectory, model, *, empty_mass: float | None = None,
                              "pass the vehicle's, vehicle.mass_properties(0).mass)")
     m_e = float(require_in_range("empty_mass", empty_mass, 0.0, low_inclusive=False,
                                  unit="kg"))
-    pricing = _Pricing(model, float(require_in_range("fuel_fraction_reach",
+    pricing = Pricing(model, float(require_in_range("fuel_fraction_reach",
                                                      fuel_fraction_reach, 0.0, 1.0)))
     t = trajectory
     speed, altitude = np.asarray(t.speed, dtype=float), np.asarray(t.altitude, dtype=float)
@@ -211,7 +176,7 @@ def normal_balance(trajectory, model, *, empty_mass: float | None = None,
                                     low_inclusive=False, unit="m/s^2"), dtype=float)
     mach, q = np.asarray(t.mach, dtype=float), np.asarray(t.dynamic_pressure, dtype=float)
     gamma = np.asarray(t.flight_path_angle, dtype=float)
-    rate = a * np.gradient(gamma, speed, edge_order=2 if speed.size > 2 else 1)
+    rate = a * (chord_matrix(speed) @ gamma)
     g = gravity(altitude)
     factor = (a + g * np.sin(gamma)) / (a + g * np.sin(flight_path_angle(speed, a, q)))
     capacity = float(model.fuel_capacity)
@@ -261,9 +226,20 @@ def normal_balance(trajectory, model, *, empty_mass: float | None = None,
     if lifting.any():
         margin[lifting] = pricing.envelope_margin(mach[lifting], a_eq[lifting],
                                                   fraction[lifting], q[lifting])
+    tangential = float(t.fuel_used)
+    if getattr(t, "own_turn", False):  # priced on its own turn already: the map's turn here
+        index = {float(v): i for i, v in enumerate(speed)}
+
+        def map_turn_flow(v, a_node, f):
+            i = index[float(v)]
+            return float(pricing.flow(mach[i], factor[i] * a_node, f, q[i]))
+
+        tangential = fuel_history(speed, a, map_turn_flow,
+                                  fuel_fraction_start=float(t.fuel_fraction[0]),
+                                  tank_mass=capacity).total_fuel
     return NormalBalance(mass_ratio=ratio, flight_path_rate=rate,
                          acceleration=a_eq, fuel_fraction=fraction,
                          fuel_fraction_extension=pricing.extension(fraction),
                          covered=covered, envelope_margin=margin,
                          fuel_mass_flow=flow, fuel_used=total,
-                         tangential_fuel_used=float(t.fuel_used))
+                         tangential_fuel_used=tangential)

@@ -48,6 +48,7 @@ from hyperascent.trajectory._optimize_rules import (
     max_acceleration_schedule,
     sequential_schedule,
 )
+from hyperascent.trajectory._optimize_turns import TurningProblem, turning_trajectory
 from hyperascent.trajectory.dynamic_programming import dynamic_programming_schedule
 from hyperascent.trajectory.schedule import Trajectory, build_trajectory
 
@@ -69,7 +70,7 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
                     dynamic_pressure_end: float | None = None,
                     max_flight_path_angle: float = np.radians(4.0),
                     solver: str = "slsqp", dynamic_pressure_levels: int = 11,
-                    climb_gravity: bool = True) -> Trajectory:
+                    climb_gravity: bool = True, own_turn: bool = False) -> Trajectory:
     """Acceleration schedule from ``mach_start`` to ``mach_end`` at constant dynamic pressure.
 
     Parameters
@@ -138,6 +139,15 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
         :mod:`~hyperascent.trajectory._free_gravity`). False: at a itself, as
         if the path climbed as the constant-q one does. No effect at constant q
         (κ = 1 there).
+    own_turn : bool
+        Price every node on the schedule's own turn, γ̇ = a dγ/dV (at constant q
+        γ̇ = γ̇_q + (ȧ / a) tan γ), instead of the map's constant-a turn: the
+        model at the map point with the node's forces along and normal to the path,
+        (a / ν, ν f + (ν − 1) m_e / C) (the normal balance,
+        :func:`~hyperascent.trajectory.normal_balance.normal_balance`; ν depends on
+        a_i−1, a_i, a_i+1, with exact gradients), and the envelope there. For
+        ``"direct"`` (SLSQP), ``"max_acceleration"`` and ``"constant"`` at constant
+        q; the model needs its ``empty_mass`` (:attr:`Surrogate.empty_mass`).
 
     Returns
     -------
@@ -171,15 +181,17 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
                                 min_acceleration, spacing, seed, levels,
                                 dynamic_pressure_bounds, dynamic_pressure_start,
                                 dynamic_pressure_end, max_flight_path_angle, solver,
-                                dynamic_pressure_levels, climb_gravity)
+                                dynamic_pressure_levels, climb_gravity, own_turn)
 
 
 def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fraction_start, method,
                      nodes, acceleration, starts, min_acceleration, spacing, seed, levels,
                      dynamic_pressure_bounds, dynamic_pressure_start, dynamic_pressure_end,
                      max_flight_path_angle, solver, dynamic_pressure_levels,
-                     climb_gravity=True) -> Trajectory:
+                     climb_gravity=True, own_turn=False) -> Trajectory:
     """:func:`optimize_ascent` without the BLAS thread limit (same arguments, in order)."""
+    if not isinstance(own_turn, bool | np.bool_):
+        raise InputError("own_turn", own_turn, "True or False")
     if method not in METHODS:
         raise InputError("method", method, "one of " + ", ".join(repr(m) for m in METHODS))
     if solver not in SOLVERS:
@@ -196,6 +208,8 @@ def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fractio
         raise InputError("acceleration", acceleration, "None unless method = 'constant'")
     count = checked_count("starts", starts, 1)
     levels = checked_count("levels", (21 if free else 81) if levels is None else levels, 2)
+    if own_turn:
+        _check_own_turn(model, method, solver, free)
     if free:
         if method not in ("direct", "dynamic_programming"):
             raise InputError("method", method, "'direct' or 'dynamic_programming' when "
@@ -221,6 +235,9 @@ def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fractio
         return _free_ascent(problem, q_low, q_high, angle, count, seed, solver)
     problem = checked_problem(model, mach_start, mach_end, dynamic_pressure, fuel_fraction_start,
                               nodes, min_acceleration, spacing)
+    if own_turn:
+        return _own_turn_ascent(problem, float(model.empty_mass), method, acceleration, count,
+                                seed)
     if method == "dynamic_programming":
         a, message = dynamic_programming_schedule(problem, levels)
         return build_trajectory(problem, a, method=method, converged=True, message=message)
@@ -248,6 +265,74 @@ def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fractio
     optimiser = ipopt_schedule if solver == "ipopt" else direct_schedule
     a, converged, message = optimiser(problem, guesses)
     return build_trajectory(problem, a, method=method, converged=converged, message=message)
+
+
+#: The methods that price the nodes on the schedule's own turn (``own_turn=True``).
+OWN_TURN_METHODS = ("direct", "max_acceleration", "constant")
+
+
+def _check_own_turn(model, method: str, solver: str, free: bool) -> None:
+    """Refuse ``own_turn=True`` where it is not built, naming the reason."""
+    if method not in OWN_TURN_METHODS:
+        raise InputError("own_turn", True, "False unless method is one of "
+                         + ", ".join(repr(m) for m in OWN_TURN_METHODS))
+    if solver != "slsqp":
+        raise InputError("own_turn", True, "False unless solver = 'slsqp'")
+    if free:
+        raise InputError("own_turn", True, "False with dynamic_pressure = 'free' (a free "
+                         "path's turns are priced by normal_balance afterwards)")
+    empty = getattr(model, "empty_mass", None)
+    if empty is None or not np.isfinite(empty) or empty <= 0.0:
+        raise InputError("own_turn", True, "False for a model without an empty mass "
+                         f"(its empty_mass is {empty}; Surrogate.from_map(empty_mass=...))")
+
+
+def _own_turn_ascent(problem: Problem, empty_mass: float, method: str, acceleration,
+                     count: int, seed: int) -> Trajectory:
+    """Return the schedule of ``method`` with every node priced on its own turn.
+
+    The direct method holds a_1 and a_n, and so the flight-path angles at both ends
+    (sin γ = a (dh/dV)_q / V), at the map-turn optimum's, or at the own-turn envelope's
+    (the ``"max_acceleration"`` schedule's) where that is lower: with free ends the
+    optimum pushes over into its last node, a first-order saving of lift whose lower
+    end γ a continuing flight pays back (the lift's first-order terms of a push-over and
+    of the pull-up that undoes it cancel). Its starts are the map-turn optimum, the
+    own-turn envelope and the constant-q problem's (the sequential optimum, the envelope,
+    scaled envelopes, random schedules), each put on the own-turn envelope
+    (:meth:`TurningProblem.project`) before SLSQP.
+    """
+    turning = TurningProblem(problem, empty_mass)
+    envelope = max_acceleration_schedule(problem)
+    if method == "max_acceleration":
+        a = turning.project(envelope, np.inf)
+        return turning_trajectory(turning, a, method=method, converged=True,
+                                  message="a on the own-turn envelope at every node")
+    if method == "constant":
+        a = turning.project(np.minimum(acceleration, envelope), acceleration)
+        lowered = int(np.sum(a < acceleration * (1.0 - 1e-12)))
+        return turning_trajectory(turning, a, method=method, converged=True,
+                                  message=f"a = {acceleration:g} m/s^2, lowered to the own-turn "
+                                          f"envelope at {lowered} of {a.size} nodes")
+    first = problem.envelope(np.arange(problem.path.size), problem.fuel_fraction_start)
+    first = np.where(np.isfinite(first), first, envelope)
+    starts = start_schedules(problem, np.maximum(first, problem.min_acceleration), count, seed,
+                             [sequential_schedule(problem), envelope])
+    top = turning.project(envelope, np.inf)
+    tangential = direct_schedule(problem, starts)[0]
+    ends = np.minimum(tangential[[0, -1]], top[[0, -1]])
+    turning = TurningProblem(problem, empty_mass, end_accelerations=(float(ends[0]),
+                                                                     float(ends[1])))
+    guesses = []
+    for start in [tangential, top, *starts]:
+        try:
+            guesses.append(turning.project(start))
+        except (InputError, ConvergenceError):  # a start the own turns cannot fly
+            continue
+    a, converged, message = direct_schedule(turning, guesses[:count])
+    return turning_trajectory(turning, a, method="direct", converged=converged,
+                              message=f"{message}; ends held at a = {ends[0]:.4g}, "
+                                      f"{ends[1]:.4g} m/s^2 (the map-turn optimum's, or the "
+                                      f"own-turn envelope's where lower)")
 
 
 def _free_ascent(base: Problem, q_low, q_high, angle: float, count: int, seed: int,

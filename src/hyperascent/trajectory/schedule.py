@@ -76,6 +76,12 @@ class Trajectory:
         Whether the optimiser reported success.
     message : str
         What the optimiser did (starts, iterations, resolution).
+    own_turn : bool
+        Whether each node is priced on the schedule's own turn (the normal balance,
+        ``optimize_ascent(own_turn=True)``): then ``fuel_mass_flow`` is the map's at
+        the point that holds the node's turn, and ``max_acceleration`` is ν a_max
+        there (:mod:`~hyperascent.trajectory._optimize_turns`). False: the map's
+        constant-q turn.
     """
 
     mach: np.ndarray
@@ -94,6 +100,7 @@ class Trajectory:
     method: str
     converged: bool
     message: str
+    own_turn: bool = False
 
     @property
     def nodes(self) -> int:
@@ -108,7 +115,7 @@ class Trajectory:
         xarray.Dataset
             One variable per node array, each with ``units`` and
             ``long_name`` attributes; the scalars (``fuel_used`` [kg],
-            ``total_time`` [s], ``method``, ``converged``, ``message``) are
+            ``total_time`` [s], ``method``, ``converged``, ``message``, ``own_turn``) are
             dataset attributes.
         """
         data = {name: ("node", np.asarray(getattr(self, name)),
@@ -117,7 +124,7 @@ class Trajectory:
         attrs = {"fuel_used": self.fuel_used, "fuel_used_units": "kg",
                  "total_time": self.total_time, "total_time_units": "s",
                  "method": self.method, "converged": int(self.converged),
-                 "message": self.message}
+                 "message": self.message, "own_turn": int(self.own_turn)}
         return xr.Dataset(data, coords={"node": np.arange(self.nodes)}, attrs=attrs)
 
 

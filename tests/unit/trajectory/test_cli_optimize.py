@@ -285,3 +285,32 @@ def test_a_map_with_its_empty_mass_prices_every_schedule_with_its_turns(capsys, 
     assert top["normal_balance_fuel_kg"] == pytest.approx(top["fuel_used_kg"], rel=1e-4)
     assert cli.main(["optimize", "--map", str(path), "--nodes", "21"]) == 0
     assert "with turns [kg]" in capsys.readouterr().out
+
+
+def test_own_turn_rows_are_priced_on_their_own_turns(capsys, tmp_path):
+    """``--own-turn``: the direct, max_acceleration and constant rows come from the own-turn
+    solver (their fuel is their normal balance); sequential and dynamic programming keep
+    the map's turn, and the rows say which is which."""
+    ds = closed_form_map()
+    ds.attrs["empty_mass"] = 19300.0
+    path = tmp_path / "with_mass.nc"
+    save_map(ds, path)
+    payload = run_json(capsys, "--map", str(path), "--nodes", "21", "--own-turn")
+    rows = {row["method"]: row for row in payload["results"]}
+    assert {"direct (own turn)", "max_acceleration (own turn)", "sequential",
+            "constant a = 2 m/s^2 (own turn)"} <= set(rows)
+    for name, row in rows.items():
+        if name.endswith("(own turn)"):
+            assert row["normal_balance_fuel_kg"] == pytest.approx(row["fuel_used_kg"],
+                                                                  rel=1e-8)
+    assert rows["direct (own turn)"]["fuel_used_kg"] <= rows[
+        "max_acceleration (own turn)"]["fuel_used_kg"] * (1 + 1e-9)
+
+
+@pytest.mark.parametrize(("args", "words"), [
+    (["--q-kpa", "free", "--own-turn"], "--own-turn: only at a constant"),
+    (["--own-turn", "--solver", "ipopt"], "--own-turn with --solver ipopt"),
+])
+def test_bad_own_turn_options_are_named(args, words, capsys, tmp_path):
+    status = cli.main(["optimize", "--map", str(tmp_path / "none.nc"), *args])
+    assert status != 0 and words in capsys.readouterr().err

@@ -17,6 +17,7 @@ import math
 
 import numpy as np
 import pytest
+from _force_only_map import CAPACITY, EMPTY, chord_rate, force_only_map
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -24,12 +25,11 @@ from hyperascent.errors import InputError
 from hyperascent.flight.constant_q import flight_path_angle
 from hyperascent.trajectory import Surrogate, fuel_history, optimize_ascent
 from hyperascent.trajectory._free_gravity import gravity
-from hyperascent.trajectory._free_normal import free_fall_normal, map_normal
+from hyperascent.trajectory._free_normal import free_fall_normal
 from hyperascent.trajectory._optimize_path import speed_and_altitude
 from hyperascent.trajectory.normal_balance import normal_balance
 from hyperascent.trajectory.schedule import Trajectory
 
-EMPTY, CAPACITY = 19300.0, 23800.0  # MAX-1A's masses [kg] (Table 1)
 C0, C_T, C_N = 0.5, 1.0e-4, 1.0e-5  # [kg/s], [kg/(s N)], [kg/(s N)]
 MACH = np.array([7.0, 7.5, 8.0, 8.5, 9.0])
 Q_LINES = (50e3, 75e3, 100e3)
@@ -42,27 +42,8 @@ def _flow(force_t, force_n):
 @pytest.fixture(scope="module")
 def surrogate():
     """The synthetic vehicle's map: a 0–5 m/s², f = 0, 0.5, 1, three q lines."""
-    from hyperascent.maps.grid import MapGrid
-    from hyperascent.maps.runner import map_dataset
-    from hyperascent.maps.variables import empty_record
-
-    grid = MapGrid.from_axes(mach=MACH, acceleration=np.arange(6.0),
-                             fuel_fraction=(0.0, 0.5, 1.0), dynamic_pressure=Q_LINES)
-    records = {}
-    for point in grid.points():
-        q, f, mach, a = point
-        speed, altitude = speed_and_altitude(q, mach)
-        mass = EMPTY + f * CAPACITY
-        gamma = flight_path_angle(speed, a, q)
-        force_t = mass * (a + gravity(altitude) * math.sin(gamma))
-        force_n = mass * float(map_normal(mach, speed, altitude, a, q))
-        record = empty_record()
-        record.update(status="trimmed", converged=True, reason="converged", mode="scram",
-                      fuel_mass_flow=float(_flow(force_t, force_n)), evaluations=1)
-        records[point] = record
-    ds = map_dataset(grid, records, {"vehicle_name": "force-only", "fuel_capacity": CAPACITY,
-                                     "vehicle_file_hash": "0" * 16})
-    return Surrogate.from_map(ds)
+    return force_only_map(lambda force_t, force_n, _mass: _flow(force_t, force_n), MACH,
+                          np.arange(6.0), (0.0, 0.5, 1.0), Q_LINES)
 
 
 def _trajectory(q, a, fraction_start, fuel_used=math.nan) -> Trajectory:
@@ -91,7 +72,7 @@ def test_a_turning_path_burns_what_its_own_forces_need(surrogate):
     a = np.array([1.0, 1.5, 2.5, 3.0, 2.0])
     path = _trajectory(q, a, 0.5)
     gamma, speed, altitude = path.flight_path_angle, path.speed, path.altitude
-    rate = a * np.gradient(gamma, speed, edge_order=2)
+    rate = chord_rate(a, gamma, speed)
     normal = speed * rate + free_fall_normal(MACH, altitude, gamma)
     tangential = a + gravity(altitude) * np.sin(gamma)
     node = {float(v): i for i, v in enumerate(speed)}
@@ -152,7 +133,7 @@ def test_a_pull_up_from_the_top_of_the_map_needs_the_reach(surrogate):
     # the synthetic fuel flow is linear in the mass, so the first-order extension is exact
     mass = EMPTY + reached.fuel_fraction * CAPACITY
     speed, altitude, gamma = path.speed, path.altitude, path.flight_path_angle
-    normal = (speed * a * np.gradient(gamma, speed, edge_order=2)
+    normal = (speed * chord_rate(a, gamma, speed)
               + free_fall_normal(MACH, altitude, gamma))
     force_t = mass / reached.mass_ratio * (a + gravity(altitude) * np.sin(gamma))
     assert reached.fuel_mass_flow == pytest.approx(
@@ -255,8 +236,14 @@ def test_each_equivalent_point_has_the_node_s_forces(surrogate, q_nodes, a_nodes
         balance = normal_balance(path, surrogate, empty_mass=EMPTY, fuel_fraction_reach=reach)
         nu = balance.mass_ratio
         ok = np.isfinite(nu)
-        if not balance.covered.all():
-            mass = EMPTY + start * CAPACITY
+        mass = EMPTY + start * CAPACITY
+        own = (nu * mass - EMPTY) / CAPACITY  # f' of the trajectory's own fuel
+        low, high = surrogate.fuel_fraction_range
+        a_low, a_high = surrogate.acceleration_range
+        on_map = (ok & (own >= low - reach) & (own <= high + reach)
+                  & (np.abs(balance.acceleration - np.clip(balance.acceleration, a_low, a_high))
+                     <= 0.01 * (a_high - a_low)))
+        if not on_map.all():  # not re-marched
             assert EMPTY + balance.fuel_fraction[ok] * CAPACITY == pytest.approx(
                 nu[ok] * mass, rel=1e-12)
         lhs = nu * (balance.acceleration + g * np.sin(flight_path_angle(

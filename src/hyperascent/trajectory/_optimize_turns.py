@@ -1,0 +1,370 @@
+r"""A constant-q ascent priced with each node's own turn: the normal balance in the solvers.
+
+:class:`~hyperascent.trajectory._optimize_problem.Problem` prices node i at the
+map's trim (M_i, a_i, f_i, q), which flies the constant-q climb at constant a
+(Eq. 12). A schedule whose a changes turns otherwise (γ̇ = γ̇_q + (ȧ / a) tan γ
+at constant q) and needs another lift. :class:`TurningProblem` prices every
+node at the map point that holds its own turn (:mod:`~hyperascent.trajectory.normal_balance`),
+
+    mdot_i = mdot_f(M_i, a_i / ν_i, ν_i f_i + (ν_i − 1) m_e / C, q),
+
+ν(a) from :class:`~hyperascent.trajectory._turns.ConstantQTurns` (a function of
+a_i−1, a_i, a_i+1 and not of the fuel), extended to first order past the map's
+axes as :func:`~hyperascent.trajectory.normal_balance.normal_balance` does
+(:class:`~hyperascent.trajectory._turn_pricing.Pricing`). The envelope is the
+equivalent point's, a_i / ν_i <= a_max(M_i, f'_i, q).
+
+Its fuel recursion is Eq. (15) as in ``Problem``; the forward sensitivities
+are the same with the row α_i (∂r_i/∂a at fixed fuel) no longer on the
+diagonal alone:
+
+    S_i (1 + ½ ΔV_i γ_i) = S_i−1 + ½ ΔV_i (R_i−1 + α_i),   R_i = α_i − γ_i S_i,
+    α_i = (∂mdot_i/∂a)|_u / a_i − (mdot_i / a_i²) e_i,   γ_i = ν_i (∂mdot/∂f')_i / (a_i C),
+    (∂mdot_i/∂a_j)|_u = (∂mdot/∂a')_i (δ_ij / ν_i − a_i ∂ν_i/∂a_j / ν_i²)
+                        + (∂mdot/∂f')_i (f_i + m_e / C) ∂ν_i/∂a_j.
+
+A schedule is put on this envelope (:meth:`TurningProblem.project`) by a
+semismooth Newton method on min(target_i − a_i, ν_i a_max(f'_i) − a_i) = 0.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from hyperascent.errors import ConvergenceError, InputError
+from hyperascent.trajectory._optimize_path import flight_path_angle
+from hyperascent.trajectory._optimize_problem import FuelProfile, Problem
+from hyperascent.trajectory._turn_pricing import Pricing
+from hyperascent.trajectory._turns import ConstantQTurns
+from hyperascent.trajectory.fuel import fuel_history
+from hyperascent.trajectory.schedule import Trajectory
+
+__all__ = ["TurningProblem", "turning_trajectory"]
+
+
+@dataclass
+class TurningProblem:
+    """A :class:`Problem` whose nodes are priced with their own turns (module docstring).
+
+    Attributes
+    ----------
+    problem : Problem
+        The constant-q problem (its model, nodes, fuel at the start, a_min).
+    empty_mass : float
+        m_e [kg], > 0.
+    fuel_fraction_reach : float
+        How far past the model's fuel fractions f' is priced, to first order [-].
+    end_accelerations : tuple of float, optional
+        (a_1, a_n) held fixed [m/s^2], and with them the flight-path angles at both
+        ends (sin γ = a (dh/dV)_q / V): the direct solver's bounds and
+        :meth:`project`'s target there. None: the ends are free.
+    """
+
+    problem: Problem
+    empty_mass: float
+    fuel_fraction_reach: float = 0.1
+    end_accelerations: tuple[float, float] | None = None
+    turns: ConstantQTurns = field(init=False, repr=False)
+    pricing: Pricing = field(init=False, repr=False)
+
+    def __post_init__(self):
+        if self.problem.path.acceleration_factor is not None:
+            raise InputError("dynamic_pressure", "free", "a constant dynamic pressure "
+                             "(the own-turn pricing of the solvers is for constant-q paths)")
+        self.turns = ConstantQTurns(self.problem.path)
+        self.pricing = Pricing(self.problem.model, self.fuel_fraction_reach)
+        self._key: bytes | None = None
+
+    # the Problem's attributes the direct solver reads
+    @property
+    def path(self):
+        """The nodes (:class:`~hyperascent.trajectory._optimize_path.Path`)."""
+        return self.problem.path
+
+    @property
+    def capacity(self) -> float:
+        """Fuel mass of full tanks C [kg]."""
+        return self.problem.capacity
+
+    @property
+    def min_acceleration(self) -> float:
+        """Lowest acceleration a schedule may use [m/s^2]."""
+        return self.problem.min_acceleration
+
+    @property
+    def fuel_fraction_start(self) -> float:
+        """Fuel on board at the first node over C [-]."""
+        return self.problem.fuel_fraction_start
+
+    def acceleration_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Return the Problem's bounds on a_i [m/s^2], the ends held by ``end_accelerations``."""
+        low, high = self.problem.acceleration_bounds()
+        if self.end_accelerations is not None:
+            low[[0, -1]] = high[[0, -1]] = self.end_accelerations
+        return low, high
+
+    def ratio(self, acceleration) -> tuple[np.ndarray, np.ndarray]:
+        """(ν [-], ∂ν/∂a [s^2/m]) of a schedule [m/s^2], the last one cached."""
+        a = np.asarray(acceleration, dtype=float)
+        if a.tobytes() != self._key:
+            self._ratio = self.turns.ratio(a)
+            self._key = a.tobytes()
+        return self._ratio
+
+    def equivalent_fraction(self, nu, fraction) -> np.ndarray:
+        """Return f' = ν f + (ν − 1) m_e / C [-]."""
+        return nu * fraction + (nu - 1.0) * self.empty_mass / self.capacity
+
+    def _flow(self, a, nu, fraction) -> np.ndarray:
+        p = self.path
+        return np.asarray(self.pricing.flow(p.mach, a / nu, self.equivalent_fraction(nu, fraction),
+                                            p.dynamic_pressure), dtype=float)
+
+    def fuel_profile(self, acceleration, max_sweeps: int = 100) -> FuelProfile:
+        """Solve Eq. (15) with each node priced on its own turn, all nodes at once.
+
+        Parameters
+        ----------
+        acceleration : array_like
+            a_i at each node [m/s^2], > 0.
+        max_sweeps : int
+            Fixed-point sweeps (a contraction with factor ≈ Σ ½ ΔV ν ∂mdot/∂f' / (a C)).
+
+        Returns
+        -------
+        FuelProfile
+            Fuel burnt [kg], the equivalent points' flow [kg/s] and the fuel on board [-].
+
+        Raises
+        ------
+        InputError
+            If the schedule needs negative lift somewhere.
+        ConvergenceError
+            If the model returns a non-finite flow or the sweeps do not settle.
+        """
+        a = np.asarray(acceleration, dtype=float)
+        nu = self.ratio(a)[0]
+        steps = self.problem.steps
+        burnt = np.zeros(a.size)
+        for _ in range(max_sweeps):
+            rate = self._flow(a, nu, self.problem.fraction(burnt)) / a
+            new = np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * steps)])
+            if not np.all(np.isfinite(new)):
+                raise ConvergenceError("the fuel flow model returned a non-finite value")
+            if np.max(np.abs(new - burnt)) <= self.problem.tolerance:
+                fraction = self.problem.fraction(new)
+                return FuelProfile(new, self._flow(a, nu, fraction), fraction)
+            burnt = new
+        raise ConvergenceError(f"the fuel along the schedule did not settle in {max_sweeps} "
+                               f"sweeps")
+
+    def _partials(self, a, profile: FuelProfile):
+        """(ν, ∂ν/∂a, f', ∂mdot/∂a', ∂mdot/∂f') along a schedule and its fuel."""
+        nu, d_nu = self.ratio(a)
+        p = self.path
+        f_eq = self.equivalent_fraction(nu, profile.fraction)
+        d_a, d_f = self.pricing.flow_gradient(p.mach, a / nu, f_eq, p.dynamic_pressure)
+        return nu, d_nu, f_eq, d_a, d_f
+
+    def sensitivity(self, acceleration, profile: FuelProfile) -> np.ndarray:
+        """Differentiate the implicit Eq. (15) exactly (module docstring).
+
+        Returns
+        -------
+        numpy.ndarray
+            S[i, j] = ∂u_i/∂a_j [kg s^2/m], shape (n, n).
+        """
+        a = np.asarray(acceleration, dtype=float)
+        n = a.size
+        nu, d_nu, _f_eq, d_a, d_f = self._partials(a, profile)
+        share = self.empty_mass / self.capacity
+        explicit = (d_f * (profile.fraction + share) - d_a * a / nu**2)[:, None] * d_nu
+        diagonal = np.diag_indices(n)
+        explicit[diagonal] += d_a / nu
+        alpha = explicit / a[:, None]
+        alpha[diagonal] -= profile.flow / a**2
+        gamma = nu * d_f / (a * self.capacity)
+        h = self.problem.steps
+        s, r = np.zeros((n, n)), np.zeros((n, n))
+        r[0] = alpha[0]
+        for i in range(1, n):
+            s[i] = (s[i - 1] + 0.5 * h[i - 1] * (r[i - 1] + alpha[i])) \
+                / (1.0 + 0.5 * h[i - 1] * gamma[i])
+            r[i] = alpha[i] - gamma[i] * s[i]
+        return s
+
+    def top(self, f_eq) -> np.ndarray:
+        """a_max(M, f', q), first order in f past the model's fractions [m/s^2]."""
+        p = self.path
+        return self.pricing.envelope(p.mach, f_eq, p.dynamic_pressure)
+
+    def margin(self, acceleration, profile: FuelProfile) -> np.ndarray:
+        """a_max(M_i, f'_i, q) − a_i / ν_i [m/s^2] (>= 0 within the envelope)."""
+        a = np.asarray(acceleration, dtype=float)
+        nu = self.ratio(a)[0]
+        return self.top(self.equivalent_fraction(nu, profile.fraction)) - a / nu
+
+    def _equivalent_jacobians(self, a, profile: FuelProfile, sens: np.ndarray):
+        """(∂f'_i/∂a_j [s^2/m], ∂(a_i/ν_i)/∂a_j [-], ∂a_max(f'_i)/∂f' [m/s^2])."""
+        nu, d_nu = self.ratio(a)
+        f_eq = self.equivalent_fraction(nu, profile.fraction)
+        share = self.empty_mass / self.capacity
+        d_f_eq = (profile.fraction + share)[:, None] * d_nu - nu[:, None] * sens / self.capacity
+        d_x = -(a / nu**2)[:, None] * d_nu
+        d_x[np.diag_indices(a.size)] += 1.0 / nu
+        p = self.path
+        slope = np.nan_to_num(self.pricing.envelope_slope(p.mach, f_eq, p.dynamic_pressure))
+        return d_f_eq, d_x, slope
+
+    def margin_jacobian(self, acceleration, profile: FuelProfile, sens: np.ndarray
+                        ) -> np.ndarray:
+        """∂(margin_i)/∂a_j [-] (``sens``: :meth:`sensitivity` of the same schedule)."""
+        d_f_eq, d_x, slope = self._equivalent_jacobians(np.asarray(acceleration, dtype=float),
+                                                        profile, sens)
+        return slope[:, None] * d_f_eq - d_x
+
+    def project(self, acceleration, target=None, max_iterations: int = 40) -> np.ndarray:
+        """Put a schedule on this envelope where it lies above it.
+
+        Solves min(target_i − a_i, ν_i a_max(f'_i) − a_i) = 0 for all nodes at
+        once by a semismooth Newton method with a backtracking line search on
+        the residual's norm, from a = min(target, ``acceleration``).
+
+        Parameters
+        ----------
+        acceleration : array_like
+            The schedule to start from [m/s^2].
+        target : array_like, optional
+            Wanted a_i [m/s^2] (``numpy.inf``: the envelope); default ``acceleration``.
+            With ``end_accelerations`` the ends' are those.
+        max_iterations : int
+            Newton iterations.
+
+        Returns
+        -------
+        numpy.ndarray
+            The schedule [m/s^2], residual below 1e-12 relative.
+
+        Raises
+        ------
+        InputError
+            If the vehicle cannot fly a_min somewhere with its own turn.
+        ConvergenceError
+            If the iteration does not converge.
+        """
+        start = np.array(acceleration, dtype=float)
+        target = start.copy() if target is None else np.array(
+            np.broadcast_to(np.asarray(target, float), start.shape))
+        if self.end_accelerations is not None:
+            start[[0, -1]] = target[[0, -1]] = self.end_accelerations
+        a = np.minimum(start, target)
+        n = a.size
+
+        def residual(a):
+            profile = self.fuel_profile(a)
+            nu = self.ratio(a)[0]
+            top = self.top(self.equivalent_fraction(nu, profile.fraction))
+            return np.minimum(target - a, nu * top - a), profile, nu, top
+
+        value, profile, nu, top = residual(a)
+        for _ in range(max_iterations):
+            scale = max(1.0, float(np.max(np.abs(a))))
+            if np.all(np.isfinite(value)) and np.max(np.abs(value)) <= 1e-12 * scale:
+                break
+            if not np.all(np.isfinite(top)):
+                raise InputError("dynamic_pressure", float(self.path.dynamic_pressure[0]),
+                                 "a flight condition where the vehicle trims at every node")
+            d_f_eq, _d_x, slope = self._equivalent_jacobians(a, profile,
+                                                             self.sensitivity(a, profile))
+            d_nu = self.ratio(a)[1]
+            jacobian = top[:, None] * d_nu + nu[:, None] * slope[:, None] * d_f_eq
+            jacobian[np.diag_indices(n)] -= 1.0
+            on_target = (target - a) <= (nu * top - a)
+            jacobian[on_target] = 0.0
+            jacobian[on_target, np.flatnonzero(on_target)] = -1.0
+            step = np.linalg.solve(jacobian, -value)
+            norm, length = float(np.linalg.norm(value)), 1.0
+            for _ in range(30):
+                trial = a + length * step
+                try:
+                    trial_value, trial_profile, trial_nu, trial_top = residual(trial)
+                except (InputError, ConvergenceError):
+                    trial_value = None
+                if trial_value is not None and np.linalg.norm(trial_value) < norm:
+                    break
+                length *= 0.5
+            else:
+                raise ConvergenceError("the schedule's own-turn envelope was not found "
+                                       "(no descent along the Newton step)")
+            a, value, profile, nu, top = trial, trial_value, trial_profile, trial_nu, trial_top
+        else:
+            raise ConvergenceError(f"the schedule's own-turn envelope was not found in "
+                                   f"{max_iterations} Newton iterations")
+        low = self.min_acceleration
+        if np.any(a < low * (1.0 - 1e-12)):
+            i = int(np.argmin(a))
+            raise InputError("dynamic_pressure", float(self.path.dynamic_pressure[i]),
+                             f"a flight condition where the vehicle trims at >= min_acceleration "
+                             f"= {low:g} m/s^2 with its own turn (at mach = "
+                             f"{self.path.mach[i]:.6g} the envelope allows {a[i]:.6g} m/s^2)")
+        return a
+
+    def covered(self, acceleration, profile: FuelProfile) -> np.ndarray:
+        """Whether the model prices each node's equivalent point within its reach, bool."""
+        a = np.asarray(acceleration, dtype=float)
+        nu = self.ratio(a)[0]
+        return self.pricing.covered(self.equivalent_fraction(nu, profile.fraction), a / nu)
+
+
+def turning_trajectory(turning: TurningProblem, acceleration, *, method: str, converged: bool,
+                       message: str):
+    """Evaluate a schedule priced on its own turns: fuel (Eq. 15), times (Eq. 18), γ (Eq. 11).
+
+    Parameters
+    ----------
+    turning : TurningProblem
+        The problem the schedule was chosen in.
+    acceleration : array_like
+        a_i [m/s^2], > 0.
+    method, message : str
+        Name of the optimiser and what it did; the message gains ν's range and, if any,
+        the nodes priced past the model's reach (then ``converged`` is False).
+    converged : bool
+        Whether the optimiser reported success.
+
+    Returns
+    -------
+    Trajectory
+        With ``own_turn`` True: ``fuel_mass_flow`` at the equivalent points, the fuel on
+        board and burnt of the vehicle itself, ``max_acceleration`` ν a_max(M, f', q).
+    """
+    path = turning.path
+    a = np.asarray(acceleration, dtype=float)
+    nu = turning.ratio(a)[0]
+    node = {float(v): i for i, v in enumerate(path.speed)}
+
+    def flow(v, _a, fraction):
+        i = node[float(v)]
+        return float(turning.pricing.flow(path.mach[i], a[i] / nu[i],
+                                          turning.equivalent_fraction(nu[i], fraction),
+                                          path.dynamic_pressure[i]))
+
+    history = fuel_history(path.speed, a, flow, fuel_fraction_start=turning.fuel_fraction_start,
+                           tank_mass=turning.capacity, tolerance=turning.problem.tolerance)
+    f_eq = turning.equivalent_fraction(nu, history.fuel_fraction)
+    covered = turning.pricing.covered(f_eq, a / nu)
+    message = f"{message}; own turns: ν {nu.min():.4f}–{nu.max():.4f}"
+    if not covered.all():
+        converged = False
+        message += (f"; {int(np.count_nonzero(~covered))} nodes priced past the map's reach "
+                    f"(f' up to {f_eq.max():.3g})")
+    return Trajectory(
+        mach=path.mach.copy(), speed=path.speed.copy(), altitude=path.altitude.copy(),
+        dynamic_pressure=path.dynamic_pressure.copy(), acceleration=a.copy(),
+        max_acceleration=nu * turning.top(f_eq), flight_path_angle=flight_path_angle(path, a),
+        fuel_mass_flow=history.fuel_mass_flow, fuel_fraction=history.fuel_fraction,
+        cumulative_fuel=history.fuel_used, time=history.time, fuel_used=history.total_fuel,
+        total_time=history.total_time, method=method, converged=bool(converged),
+        message=message, own_turn=True)

@@ -1,0 +1,147 @@
+"""A fuel-flow model priced at equivalent map points, a little past its axes.
+
+A node that turns otherwise than the map's constant-q climb is priced at the
+map point (a', f') that holds its forces (:mod:`~hyperascent.trajectory._free_normal`);
+f' may lie a little past the map's fuel fractions (a pull-up from the top of
+them) and a' a little past its acceleration axis. There the fuel flow is the
+model's first-order Taylor extension from the nearest point it covers,
+
+    mdot(a', f') = mdot(a_n, f_n) + ∂mdot/∂a (a' − a_n) + ∂mdot/∂f (f' − f_n),
+
+a_n, f_n the nearest covered values (:func:`numpy.clip`); the envelope
+a_max(f') likewise, to first order in f. The flow's derivatives
+there need the model's mixed ∂²mdot/∂a∂f, taken by a central difference of
+the model's analytic gradient (``MIXED_STEP`` of the axis's span, within it).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["ACCELERATION_REACH", "MIXED_STEP", "Pricing"]
+
+#: How far past the model's acceleration axis a' may lie, as a share of the axis's span
+#: [-]: priced to first order in a there. A schedule on the axis's top at the map's own
+#: turn has ν − 1 of the γ̇ stencil's error only (1e-4 at 21 nodes, a' = a / ν).
+ACCELERATION_REACH = 0.01
+
+#: Step of the central difference of the model's gradient for the mixed derivative,
+#: as a share of the axis's span [-].
+MIXED_STEP = 1e-4
+
+
+class Pricing:
+    """The model at equivalent points, extended linearly in f and a a little past its axes.
+
+    Parameters
+    ----------
+    model : FuelFlowModel
+        The fuel-flow model (``fuel_fraction_range`` and ``acceleration_range`` if it
+        has them, else [0, 1] and [0, inf)).
+    reach : float
+        How far past the model's fuel fractions f' may lie and be priced [-].
+    """
+
+    def __init__(self, model, reach: float):
+        self.model = model
+        self.reach = reach
+        self.low, self.high = getattr(model, "fuel_fraction_range", (0.0, 1.0))
+        self.a_low, self.a_high = getattr(model, "acceleration_range", (0.0, math.inf))
+        self.a_reach = ACCELERATION_REACH * (self.a_high - self.a_low)
+
+    def extension(self, fraction):
+        """Return f' less the nearest fraction the model has [-]."""
+        return fraction - np.clip(fraction, self.low, self.high)
+
+    def covered(self, fraction, acceleration) -> np.ndarray:
+        """Whether f' and a' lie within reach of the model's axes, bool."""
+        past = acceleration - np.clip(acceleration, self.a_low, self.a_high)
+        return (np.abs(self.extension(fraction)) <= self.reach) & (np.abs(past) <= self.a_reach)
+
+    def envelope(self, mach, fraction, dynamic_pressure) -> np.ndarray:
+        """a_max(M, f', q), first order in f past the model's fractions [m/s^2].
+
+        a_max(f_n) + ∂a_max/∂f (f' − f_n), f_n the nearest fraction the model has and
+        the slope :meth:`envelope_slope`'s there (one-sided at the axis's ends).
+        """
+        nearest = np.clip(fraction, self.low, self.high)
+        top = np.asarray(self.model.max_acceleration(mach, nearest, dynamic_pressure),
+                         dtype=float)
+        past = np.asarray(fraction, dtype=float) - nearest
+        if np.any(past != 0.0):
+            top = top + self.envelope_slope(mach, nearest, dynamic_pressure) * past
+        return top
+
+    def envelope_slope(self, mach, fraction, dynamic_pressure) -> np.ndarray:
+        """∂a_max/∂f of :meth:`envelope` [m/s^2]: a central difference within the fractions.
+
+        ``MIXED_STEP`` of the fractions' span each side of the nearest fraction, one-sided
+        at their ends (the slope of the extension past them).
+        """
+        nearest = np.clip(fraction, self.low, self.high)
+        step = MIXED_STEP * (self.high - self.low)
+        up, down = np.minimum(nearest + step, self.high), np.maximum(nearest - step, self.low)
+        model = self.model
+        return (np.asarray(model.max_acceleration(mach, up, dynamic_pressure), dtype=float)
+                - np.asarray(model.max_acceleration(mach, down, dynamic_pressure), dtype=float)
+                ) / (up - down)
+
+    def envelope_margin(self, mach, acceleration, fraction, dynamic_pressure):
+        """:meth:`envelope` at f' less a' [m/s^2]."""
+        return self.envelope(mach, fraction, dynamic_pressure) - acceleration
+
+    def flow(self, mach, acceleration, fraction, dynamic_pressure):
+        """mdot_f at (a', f'), first order past the model's axes [kg/s]."""
+        f_near = np.clip(fraction, self.low, self.high)
+        a_near = np.clip(acceleration, self.a_low, self.a_high)
+        flow = self.model.fuel_mass_flow(mach, a_near, f_near, dynamic_pressure)
+        past_f, past_a = fraction - f_near, acceleration - a_near
+        if np.any(past_f != 0.0) or np.any(past_a != 0.0):
+            gradient = self.model.fuel_mass_flow_gradient(mach, a_near, f_near,
+                                                          dynamic_pressure)
+            flow = flow + gradient[1] * past_a + gradient[2] * past_f
+        return flow
+
+    def flow_gradient(self, mach, acceleration, fraction, dynamic_pressure
+                      ) -> tuple[np.ndarray, np.ndarray]:
+        """(∂mdot/∂a' [kg/m], ∂mdot/∂f' [kg/s]) of :meth:`flow` at (a', f').
+
+        Inside the axes the model's gradient; past one axis, that of the linear
+        extension: plus the mixed derivative (a central difference of the model's
+        gradient) times the distance past that axis; past both, the corner's gradient.
+        """
+        mach, acceleration, fraction, dynamic_pressure = np.broadcast_arrays(
+            *(np.asarray(v, dtype=float) for v in (mach, acceleration, fraction,
+                                                   dynamic_pressure)))
+        f_near = np.clip(fraction, self.low, self.high)
+        a_near = np.clip(acceleration, self.a_low, self.a_high)
+        gradient = self.model.fuel_mass_flow_gradient(mach, a_near, f_near, dynamic_pressure)
+        d_a, d_f = (np.array(np.broadcast_to(gradient[k], mach.shape), dtype=float)
+                    for k in (1, 2))
+        past_f, past_a = fraction - f_near, acceleration - a_near
+        # past one axis only: the other variable moves the nearest point, and with it the
+        # slope of the extension; past both, the nearest point is a corner that stays
+        if np.any((past_f != 0.0) & (past_a == 0.0)):
+            mixed = self._mixed(mach, a_near, f_near, dynamic_pressure, along="acceleration")
+            d_a = d_a + np.where(past_a == 0.0, mixed * past_f, 0.0)
+        if np.any((past_a != 0.0) & (past_f == 0.0)):
+            mixed = self._mixed(mach, a_near, f_near, dynamic_pressure, along="fraction")
+            d_f = d_f + np.where(past_f == 0.0, mixed * past_a, 0.0)
+        return d_a, d_f
+
+    def _mixed(self, mach, a, f, q, along: str) -> np.ndarray:
+        """∂²mdot/∂a∂f by a central difference of the gradient along one axis, within it."""
+        if along == "acceleration":
+            low, high, index, value = self.a_low, self.a_high, 2, a
+        else:
+            low, high, index, value = self.low, self.high, 1, f
+        span = (high - low) if math.isfinite(high - low) else 1.0
+        up = np.minimum(value + MIXED_STEP * span, high)
+        down = np.maximum(value - MIXED_STEP * span, low)
+        args_up = (mach, up, f, q) if along == "acceleration" else (mach, a, up, q)
+        args_down = (mach, down, f, q) if along == "acceleration" else (mach, a, down, q)
+        g_up = np.asarray(self.model.fuel_mass_flow_gradient(*args_up)[index], dtype=float)
+        g_down = np.asarray(self.model.fuel_mass_flow_gradient(*args_down)[index], dtype=float)
+        return (g_up - g_down) / (up - down)
