@@ -144,7 +144,7 @@ NOT_NUMERIC = {"--vehicle", "--stl", "--figures", "--format", "--output", "--sto
                "--scheduler", "--line", "--json", "--no-warm-start", "--version",
                "--map", "--surrogate", "--method", "--scram-only", "--point", "--no-climb-gravity",
                "--engine-mode", "--stop-at-limit", "--figure", "--seed-from", "--list",
-               "--solver"}
+               "--solver", "--own-turn"}
 
 
 def run(*args: str, cwd=None) -> subprocess.CompletedProcess:

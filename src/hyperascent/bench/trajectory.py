@@ -173,6 +173,16 @@ def run_trajectory_benchmarks(repeats: int = 3, nodes: int = 50) -> list[dict]:
                         repeats=repeats)
     results.append({"name": f"normal_balance of the direct optimum, n = {nodes}", **balance,
                     "per_second": 1.0 / balance["median"]})
+    turning = Surrogate.from_map(ds, empty_mass=EMPTY_MASS)
+
+    def solve_own_turn():
+        trajectories["own_turn"] = optimize_ascent(turning, 7.0, 13.0, 100e3, method="direct",
+                                                   nodes=nodes, own_turn=True)
+    timing = time_call(solve_own_turn, repeats=repeats, warmup=0)
+    results.append({"name": f"optimize_ascent direct on its own turns (the map-turn optimum "
+                            f"first): Mach 7 -> 13, n = {nodes}", **timing,
+                    "per_second": 1.0 / timing["median"],
+                    "fuel_used": float(trajectories["own_turn"].fuel_used)})
     sim = time_call(lambda: simulate(TankOnly(), best, trim_function=closed_form_trim),
                     repeats=repeats)
     results.append({"name": f"simulate (closed-form trims, {2 * nodes - 1} samples)", **sim,

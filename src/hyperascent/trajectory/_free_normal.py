@@ -165,7 +165,8 @@ def normal_equivalent(mach, speed, altitude, dynamic_pressure, acceleration, fac
         If ``empty_mass`` or ``capacity`` is not positive, or the path's normal
         force per unit mass is not positive (a push-over beyond weightlessness).
     ConvergenceError
-        If ν does not settle within ``max_sweeps``.
+        If ν does not settle within ``max_sweeps``, or diverges (a' past any
+        constant-q climb's |sin γ| <= 1).
     """
     for name, value in (("empty_mass", empty_mass), ("capacity", capacity)):
         require_in_range(name, value, 0.0, low_inclusive=False, unit="kg")
@@ -178,7 +179,11 @@ def normal_equivalent(mach, speed, altitude, dynamic_pressure, acceleration, fac
                          "a turn that leaves the lift positive (V dγ/dt + n_0 > 0 m/s^2)")
     ratio = np.ones(np.broadcast(speed, tangential, path).shape)
     for _ in range(max_sweeps):
-        new = path / map_normal(mach, speed, altitude, tangential / ratio, dynamic_pressure)
+        try:
+            new = path / map_normal(mach, speed, altitude, tangential / ratio, dynamic_pressure)
+        except InputError as error:  # a' = κ a / ν left every constant-q climb: diverged
+            raise ConvergenceError(f"the mass ratio ν diverged (a' = κ a / ν reached "
+                                   f"{error.value}, beyond any constant-q climb)") from None
         settled = bool(np.all(np.abs(new - ratio) <= tolerance))
         ratio = new
         if settled:

@@ -29,10 +29,34 @@ from scipy.optimize import brentq
 from hyperascent.errors import ConvergenceError, InputError
 from hyperascent.trajectory._optimize_path import Path
 
-__all__ = ["FuelProfile", "Problem"]
+__all__ = ["FuelProfile", "Problem", "sweep_fuel"]
 
 #: Fuel-fraction step of the central difference of the envelope [-].
 _ENVELOPE_STEP = 1e-4
+
+
+def sweep_fuel(rate_of: Callable[[np.ndarray], np.ndarray], steps: np.ndarray,
+               tolerance: float, max_sweeps: int) -> np.ndarray | None:
+    """Solve u = T(u) for all nodes at once by fixed-point sweeps; None if they do not settle.
+
+    T(u)_i = Σ_k<i ½ (r_k + r_k+1) ΔV_k with r = ``rate_of(u)`` = mdot_f / a [kg s/m]
+    at the fuel burnt u [kg]: Eq. (15)'s trapezoid; ``steps`` ΔV [m/s], ``tolerance`` [kg].
+
+    Raises
+    ------
+    ConvergenceError
+        If the model returns a non-finite flow.
+    """
+    burnt = np.zeros(steps.size + 1)
+    for _ in range(max_sweeps):
+        rate = rate_of(burnt)
+        new = np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * steps)])
+        if not np.all(np.isfinite(new)):
+            raise ConvergenceError("the fuel flow model returned a non-finite value")
+        if np.max(np.abs(new - burnt)) <= tolerance:
+            return new
+        burnt = new
+    return None
 
 
 @dataclass(frozen=True)
@@ -259,17 +283,11 @@ class Problem:
         """
         a = np.asarray(acceleration, dtype=float)
         nodes = np.arange(a.size)
-        burnt = np.zeros(a.size)
-        for _ in range(max_sweeps):
-            flow = self.flow(nodes, a, self.fraction(burnt))
-            rate = flow / a
-            new = np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * self.steps)])
-            if not np.all(np.isfinite(new)):
-                raise ConvergenceError("the fuel flow model returned a non-finite value")
-            if np.max(np.abs(new - burnt)) <= self.tolerance:
-                return FuelProfile(new, self.flow(nodes, a, self.fraction(new)),
-                                   self.fraction(new))
-            burnt = new
+        burnt = sweep_fuel(lambda u: self.flow(nodes, a, self.fraction(u)) / a, self.steps,
+                           self.tolerance, max_sweeps)
+        if burnt is not None:
+            return FuelProfile(burnt, self.flow(nodes, a, self.fraction(burnt)),
+                               self.fraction(burnt))
         # slow sweeps (tiny a, strong mass effect): node after node, each node bracketed
         burnt = np.zeros(a.size)
         for i in nodes[1:]:

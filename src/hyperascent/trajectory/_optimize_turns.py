@@ -35,11 +35,11 @@ import numpy as np
 
 from hyperascent.errors import ConvergenceError, InputError
 from hyperascent.trajectory._optimize_path import flight_path_angle
-from hyperascent.trajectory._optimize_problem import FuelProfile, Problem
+from hyperascent.trajectory._optimize_problem import FuelProfile, Problem, sweep_fuel
 from hyperascent.trajectory._turn_pricing import Pricing
 from hyperascent.trajectory._turns import ConstantQTurns
 from hyperascent.trajectory.fuel import fuel_history
-from hyperascent.trajectory.schedule import Trajectory
+from hyperascent.trajectory.schedule import trajectory_on_path
 
 __all__ = ["TurningProblem", "turning_trajectory"]
 
@@ -146,19 +146,13 @@ class TurningProblem:
         """
         a = np.asarray(acceleration, dtype=float)
         nu = self.ratio(a)[0]
-        steps = self.problem.steps
-        burnt = np.zeros(a.size)
-        for _ in range(max_sweeps):
-            rate = self._flow(a, nu, self.problem.fraction(burnt)) / a
-            new = np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * steps)])
-            if not np.all(np.isfinite(new)):
-                raise ConvergenceError("the fuel flow model returned a non-finite value")
-            if np.max(np.abs(new - burnt)) <= self.problem.tolerance:
-                fraction = self.problem.fraction(new)
-                return FuelProfile(new, self._flow(a, nu, fraction), fraction)
-            burnt = new
-        raise ConvergenceError(f"the fuel along the schedule did not settle in {max_sweeps} "
-                               f"sweeps")
+        fraction = self.problem.fraction
+        burnt = sweep_fuel(lambda u: self._flow(a, nu, fraction(u)) / a, self.problem.steps,
+                           self.problem.tolerance, max_sweeps)
+        if burnt is None:
+            raise ConvergenceError(f"the fuel along the schedule did not settle in "
+                                   f"{max_sweeps} sweeps")
+        return FuelProfile(burnt, self._flow(a, nu, fraction(burnt)), fraction(burnt))
 
     def _partials(self, a, profile: FuelProfile):
         """(ν, ∂ν/∂a, f', ∂mdot/∂a', ∂mdot/∂f') along a schedule and its fuel."""
@@ -360,11 +354,6 @@ def turning_trajectory(turning: TurningProblem, acceleration, *, method: str, co
         converged = False
         message += (f"; {int(np.count_nonzero(~covered))} nodes priced past the map's reach "
                     f"(f' up to {f_eq.max():.3g})")
-    return Trajectory(
-        mach=path.mach.copy(), speed=path.speed.copy(), altitude=path.altitude.copy(),
-        dynamic_pressure=path.dynamic_pressure.copy(), acceleration=a.copy(),
-        max_acceleration=nu * turning.top(f_eq), flight_path_angle=flight_path_angle(path, a),
-        fuel_mass_flow=history.fuel_mass_flow, fuel_fraction=history.fuel_fraction,
-        cumulative_fuel=history.fuel_used, time=history.time, fuel_used=history.total_fuel,
-        total_time=history.total_time, method=method, converged=bool(converged),
-        message=message, own_turn=True)
+    return trajectory_on_path(path, a, history, nu * turning.top(f_eq),
+                              flight_path_angle(path, a), method=method, converged=converged,
+                              message=message, own_turn=True)

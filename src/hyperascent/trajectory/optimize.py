@@ -328,6 +328,9 @@ def _own_turn_ascent(problem: Problem, empty_mass: float, method: str, accelerat
             guesses.append(turning.project(start))
         except (InputError, ConvergenceError):  # a start the own turns cannot fly
             continue
+    if not guesses:
+        raise ConvergenceError("no start of the own-turn direct method lies on its envelope "
+                               "(every projection failed)")
     a, converged, message = direct_schedule(turning, guesses[:count])
     return turning_trajectory(turning, a, method="direct", converged=converged,
                               message=f"{message}; ends held at a = {ends[0]:.4g}, "

@@ -18,7 +18,7 @@ from hyperascent.trajectory._optimize_path import flight_path_angle
 from hyperascent.trajectory._optimize_problem import Problem
 from hyperascent.trajectory.fuel import fuel_history
 
-__all__ = ["Trajectory", "build_trajectory"]
+__all__ = ["Trajectory", "build_trajectory", "trajectory_on_path"]
 
 _UNITS = {
     "mach": ("1", "flight Mach number"),
@@ -166,11 +166,39 @@ def build_trajectory(problem: Problem, acceleration, *, method: str, converged: 
         angle = np.arcsin(np.clip(sine, -1.0, 1.0))
     else:
         angle = flight_path_angle(path, a)
+    return trajectory_on_path(path, a, history, envelope, angle, method=method,
+                              converged=converged, message=message)
+
+
+def trajectory_on_path(path, acceleration, history, max_acceleration, flight_path_angle, *,
+                       method: str, converged: bool, message: str, own_turn: bool = False
+                       ) -> Trajectory:
+    """Assemble a :class:`Trajectory` from its nodes, schedule and marched fuel history.
+
+    Parameters
+    ----------
+    path : Path
+        The nodes.
+    acceleration : numpy.ndarray
+        a_i [m/s^2].
+    history : FuelHistory
+        Eq. (15) marched along the schedule (:func:`~hyperascent.trajectory.fuel.fuel_history`).
+    max_acceleration, flight_path_angle : numpy.ndarray
+        The envelope [m/s^2] and γ [rad] at the nodes.
+    method, message : str
+        Name of the optimiser and what it did.
+    converged, own_turn : bool
+        As the attributes of :class:`Trajectory`.
+
+    Returns
+    -------
+    Trajectory
+    """
     return Trajectory(
         mach=path.mach.copy(), speed=path.speed.copy(), altitude=path.altitude.copy(),
-        dynamic_pressure=path.dynamic_pressure.copy(), acceleration=a.copy(),
-        max_acceleration=envelope, flight_path_angle=angle,
+        dynamic_pressure=path.dynamic_pressure.copy(), acceleration=acceleration.copy(),
+        max_acceleration=max_acceleration, flight_path_angle=flight_path_angle,
         fuel_mass_flow=history.fuel_mass_flow, fuel_fraction=history.fuel_fraction,
         cumulative_fuel=history.fuel_used, time=history.time, fuel_used=history.total_fuel,
         total_time=history.total_time, method=method, converged=bool(converged),
-        message=message)
+        message=message, own_turn=own_turn)

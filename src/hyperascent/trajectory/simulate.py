@@ -173,11 +173,13 @@ def simulate(vehicle, trajectory, *, trim_function: Callable | None = None,
         same dynamic pressure. Otherwise q, h and γ are interpolated in speed.
     own_turn : bool, optional
         Trim on the schedule's own turn (default): γ̇ = a dγ/dV of its
-        flight-path angles (:func:`numpy.gradient`, second order at the nodes, as
-        :func:`~hyperascent.trajectory.normal_balance.normal_balance`; the
-        segment's chord at its midpoint). A schedule whose a changes turns
-        even at constant q (sin γ = a (dh/dV)_q / V), and its lift is drag the
-        engine must overcome. False: the map's turn, Eq. (12) at constant a, as
+        flight-path angles (:func:`numpy.gradient`, second order at the nodes; the
+        segment's chord at its midpoint). ``normal_balance`` and
+        ``optimize_ascent(own_turn=True)`` price the nodes with the centred chord:
+        the same inside on nodes evenly spaced in speed, first order at the ends.
+        A schedule whose a changes turns even at constant q
+        (sin γ = a (dh/dV)_q / V), and its lift is drag the engine must
+        overcome. False: the map's turn, Eq. (12) at constant a, as
         the surrogate's trims have it (the check before session 22).
     progress : bool
         Print one line per trim to stderr.

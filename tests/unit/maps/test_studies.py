@@ -68,6 +68,7 @@ def test_free_altitude_paths_stay_in_the_corridor_and_b_holds_the_top_at_both_en
     assert b["dynamic_pressure_Pa"][-1] == pytest.approx(100e3)
     assert a["fuel_used_kg"] <= b["fuel_used_kg"] * (1 + 1e-6)  # fewer constraints
     for path in (a, b):  # each priced with its own turns' lift too (MAX-1A's empty mass)
+        assert "mass_ratio_range" in path, path.get("turns_message")
         low, high = path["mass_ratio_range"]  # the toy's paths turn hard: some nodes off it
         assert 0.0 < low <= high and path["nodes_off_the_map"] >= 0
         assert (path["fuel_with_turns_kg"] is None) == (path["nodes_off_the_map"] > 0)
