@@ -111,6 +111,13 @@ def _format(result: dict) -> str:
             if row["mass_ratio_range"]:
                 shown += " (ν {:.3f}-{:.3f})".format(*row["mass_ratio_range"])
         lines.append(f"{'free':>8s} {'':6s}  {'free altitude ' + path:30s} {shown}")
+    for row in result.get("own_turn", []):
+        fuel, plain = row["fuel_used_kg"], row["map_turn_fuel_used_kg"]
+        shown = (f"{fuel:10.1f}" + (f"  ({fuel / plain - 1:+.2%} over the map's turn)"
+                                    if plain else "")
+                 if fuel is not None else f"not flown: {row['message']}")
+        lines.append(f"{row['dynamic_pressure_Pa'] / 1e3:8g} {row['fuel_fraction_start']:6.0%}  "
+                     f"{'direct, on its own turns':30s} {shown}")
     best = result["best"]
     if best:
         lines.append(f"least fuel at a constant q: {best['fuel_used_kg']:.1f} kg at q = "

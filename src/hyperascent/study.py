@@ -227,6 +227,33 @@ def _with_turns(trajectory, surrogate, empty_mass) -> dict:
             "nodes_off_the_map": balance.nodes_off_the_map}
 
 
+def _own_turn_rows(surrogate, grid: StudyGrid, runs) -> list[dict]:
+    """Return the direct optimum at each q priced on its own turns inside the solver.
+
+    ``optimize_ascent(own_turn=True)`` (the normal balance in the solver), beside the
+    map-turn direct optimum of ``runs``; empty if the surrogate has no empty mass.
+    """
+    from hyperascent.trajectory.optimize import optimize_ascent
+
+    if not math.isfinite(getattr(surrogate, "empty_mass", math.nan)):
+        return []
+    rows = []
+    for q, start in zip(grid.dynamic_pressures, grid.fuel_fraction_starts, strict=True):
+        plain = next((run.fuel_used for run in runs if run.method == "direct"
+                      and run.dynamic_pressure == q and run.trajectory is not None), None)
+        row = {"dynamic_pressure_Pa": float(q), "fuel_fraction_start": float(start),
+               "map_turn_fuel_used_kg": plain}
+        try:
+            own = optimize_ascent(surrogate, grid.mach[0], grid.mach[-1], float(q), start,
+                                  nodes=grid.nodes, spacing=grid.spacing, own_turn=True)
+        except HyperAscentError as error:
+            rows.append({**row, "fuel_used_kg": None, "message": str(error)})
+            continue
+        rows.append({**row, "fuel_used_kg": float(own.fuel_used),
+                     "converged": bool(own.converged), "message": own.message})
+    return rows
+
+
 def _summary(runs, best, simulation, message, seconds, with_turns=None) -> dict:
     methods = [{"label": run.label, "method": run.method,
                 "dynamic_pressure_Pa": run.dynamic_pressure,
@@ -379,6 +406,7 @@ def run_ascent_study(out_dir, vehicle="max1a", grid: StudyGrid = DEMO_GRID, *,
     surrogate.save(out / "surrogate.nc")
     runs, free = _optimise(surrogate, grid)
     best = _best(runs)
+    own_turn = _own_turn_rows(surrogate, grid, runs)
     seconds["optimisation"] = time.perf_counter() - start
 
     start = time.perf_counter()
@@ -433,6 +461,7 @@ def run_ascent_study(out_dir, vehicle="max1a", grid: StudyGrid = DEMO_GRID, *,
         "trims": counts.total, "trimmed": counts.trimmed,
         "seeded": seeded,
         **_summary(runs, best, simulation, message, seconds, with_turns),
+        "own_turn": own_turn,
     }
     if free:
         empty = vehicle.mass_properties(0.0).mass

@@ -110,10 +110,10 @@ def direct_schedule(problem: Problem | TurningProblem, starts: list[np.ndarray],
         return cache.at(a)[1][-1] / scale
 
     def margin(a):
-        return problem.margin(a, cache.at(a)[0])
+        return problem.inequalities(a, cache.at(a)[0])
 
     def margin_jacobian(a):
-        return problem.margin_jacobian(a, *cache.at(a))
+        return problem.inequality_jacobian(a, *cache.at(a))
 
     results, failure = [], None
     for start in starts:

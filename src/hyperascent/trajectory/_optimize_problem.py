@@ -245,6 +245,15 @@ class Problem:
         slope = np.nan_to_num(self.envelope_slope(np.arange(self.path.size), profile.fraction))
         return slope[:, None] * (-sens / self.capacity) - np.eye(self.path.size)
 
+    def inequalities(self, acceleration, profile: FuelProfile) -> np.ndarray:
+        """Return the direct solver's constraints g(a) >= 0: the :meth:`margin` [m/s^2]."""
+        return self.margin(acceleration, profile)
+
+    def inequality_jacobian(self, acceleration, profile: FuelProfile, sens: np.ndarray
+                            ) -> np.ndarray:
+        """∂g/∂a of :meth:`inequalities` [-]: the :meth:`margin_jacobian`."""
+        return self.margin_jacobian(acceleration, profile, sens)
+
     def project(self, acceleration) -> np.ndarray:
         """Put a schedule on the envelope where it lies above it (:meth:`follow_envelope`)."""
         return self.follow_envelope(acceleration, self.min_acceleration)

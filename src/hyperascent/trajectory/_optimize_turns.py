@@ -219,6 +219,40 @@ class TurningProblem:
                                                         profile, sens)
         return slope[:, None] * d_f_eq - d_x
 
+    def _reach_rows(self, a, f_eq):
+        """Rows of the coverage constraints: (values, which of f' low/high and a' high)."""
+        pricing = self.pricing
+        nu = self.ratio(a)[0]
+        values = [pricing.high + pricing.reach - f_eq, f_eq - (pricing.low - pricing.reach)]
+        if np.isfinite(pricing.a_high):
+            values.append(pricing.a_high + pricing.a_reach - a / nu)
+        return values
+
+    def inequalities(self, acceleration, profile: FuelProfile) -> np.ndarray:
+        """Return the direct solver's constraints g(a) >= 0 [m/s^2 and -].
+
+        The :meth:`margin`, and the equivalent points within the model's reach (the
+        nodes ``normal_balance`` covers): f' within ``fuel_fraction_reach`` of the
+        model's fractions and a' within ``ACCELERATION_REACH`` above its acceleration
+        axis. Past them the first-order extension is not a model of the vehicle, and
+        an optimiser would find what it gets wrong (a pull-up into the last node
+        priced at f' = 0.71 on MAX-1B's map at 90 kPa, 0.17 kg below its envelope).
+        """
+        a = np.asarray(acceleration, dtype=float)
+        nu = self.ratio(a)[0]
+        f_eq = self.equivalent_fraction(nu, profile.fraction)
+        return np.concatenate([self.margin(a, profile), *self._reach_rows(a, f_eq)])
+
+    def inequality_jacobian(self, acceleration, profile: FuelProfile, sens: np.ndarray
+                            ) -> np.ndarray:
+        """∂g/∂a of :meth:`inequalities` [-]."""
+        a = np.asarray(acceleration, dtype=float)
+        d_f_eq, d_x, _slope = self._equivalent_jacobians(a, profile, sens)
+        rows = [self.margin_jacobian(a, profile, sens), -d_f_eq, d_f_eq]
+        if np.isfinite(self.pricing.a_high):
+            rows.append(-d_x)
+        return np.vstack(rows)
+
     def project(self, acceleration, target=None, max_iterations: int = 40) -> np.ndarray:
         """Put a schedule on this envelope where it lies above it.
 
@@ -278,7 +312,11 @@ class TurningProblem:
             on_target = (target - a) <= (nu * top - a)
             jacobian[on_target] = 0.0
             jacobian[on_target, np.flatnonzero(on_target)] = -1.0
-            step = np.linalg.solve(jacobian, -value)
+            try:
+                step = np.linalg.solve(jacobian, -value)
+            except np.linalg.LinAlgError:
+                raise ConvergenceError("the schedule's own-turn envelope was not found "
+                                       "(a singular Newton system)") from None
             norm, length = float(np.linalg.norm(value)), 1.0
             for _ in range(30):
                 trial = a + length * step

@@ -191,6 +191,8 @@ def test_study_json_from_the_command_line(tmp_path, capsys, monkeypatch):
     assert "least fuel at a constant q:" in out and "map: 54 of 54 points trimmed" in out
     assert "ascent: Mach 8 -> 10 at q = 80, 100 kPa" in out
     assert math.isfinite(payload["best"]["fuel_used_kg"])
+    assert [row["dynamic_pressure_Pa"] for row in payload["own_turn"]] == [80e3, 100e3]
+    assert out.count("direct, on its own turns") == 2 and "over the map's turn" in out
 
 
 def test_the_list_and_a_wrong_name(capsys):
@@ -237,3 +239,17 @@ def test_a_refined_study_maps_the_inserted_accelerations(tmp_path, capsys, monke
     monkeypatch.setattr(runner_module, "_default_trim_function", lambda: toy_trim)
     assert main(["study", "demo", "--out", str(tmp_path / "s"), "--refine-envelope", "1"]) == 2
     assert "does not stop its lines at a limit" in capsys.readouterr().err
+
+
+def test_each_q_has_its_direct_optimum_on_its_own_turns(study):
+    """The study prices the direct optimum at each q on its own turns inside the solver too
+    (the toy map records MAX-1A's empty mass): one row per q, beside the map-turn optimum."""
+    _, result = study
+    rows = result["own_turn"]
+    assert [row["dynamic_pressure_Pa"] for row in rows] == result["dynamic_pressures_Pa"]
+    direct = {m["dynamic_pressure_Pa"]: m["fuel_used_kg"] for m in result["methods"]
+              if m["method"] == "direct"}
+    for row in rows:
+        assert row["map_turn_fuel_used_kg"] == direct[row["dynamic_pressure_Pa"]]
+        assert row["fuel_used_kg"] is not None, row["message"]
+        assert row["fuel_used_kg"] == pytest.approx(row["map_turn_fuel_used_kg"], rel=0.05)

@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 import pytest
-from _force_only_map import CAPACITY, EMPTY, chord_rate, force_only_map
+from _force_only_map import CAPACITY, EMPTY, chord_rate, force_only_map, path_fuel
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -72,17 +72,10 @@ def test_a_turning_path_burns_what_its_own_forces_need(surrogate):
     a = np.array([1.0, 1.5, 2.5, 3.0, 2.0])
     path = _trajectory(q, a, 0.5)
     gamma, speed, altitude = path.flight_path_angle, path.speed, path.altitude
-    rate = chord_rate(a, gamma, speed)
-    normal = speed * rate + free_fall_normal(MACH, altitude, gamma)
+    expected = path_fuel(lambda force_t, force_n, _mass: _flow(force_t, force_n), MACH, speed,
+                         altitude, a, gamma, 0.5)
     tangential = a + gravity(altitude) * np.sin(gamma)
     node = {float(v): i for i, v in enumerate(speed)}
-
-    def truth(v, _a, f):
-        i = node[float(v)]
-        mass = EMPTY + f * CAPACITY
-        return float(_flow(mass * tangential[i], mass * normal[i]))
-
-    expected = fuel_history(speed, a, truth, fuel_fraction_start=0.5, tank_mass=CAPACITY)
     balance = normal_balance(path, surrogate, empty_mass=EMPTY)
     assert balance.covered.all()
     assert balance.mass_ratio.min() < 0.98 and balance.mass_ratio.max() > 1.05  # it turns

@@ -257,3 +257,17 @@ def test_own_turn_needs_the_models_empty_mass():
     with pytest.raises(InputError, match="empty mass") as error:
         optimize_ascent(model, 7.0, 8.5, 100e3, 0.5, nodes=4, own_turn=True)
     assert error.value.name == "own_turn"
+
+
+def test_own_turn_optimum_stays_where_the_map_prices_it(max1b):
+    """At 90 kPa, without the reach constraints, SLSQP dipped a at the second-last node to
+    pull up into the last one, priced at f' = 0.71, past the map's reach (session 23): the
+    optimum must keep every equivalent point covered, and stay near the own-turn envelope."""
+    own = optimize_ascent(max1b, 4.5, 7.0, 90e3, 0.5, nodes=26, own_turn=True)
+    top = optimize_ascent(max1b, 4.5, 7.0, 90e3, 0.5, "max_acceleration", nodes=26,
+                          own_turn=True)
+    balance = normal_balance(own, max1b)
+    assert own.converged and balance.covered.all()
+    assert balance.fuel_fraction.max() <= 0.6 + 1e-9
+    assert own.fuel_used <= top.fuel_used * (1 + 1e-9)
+    assert own.acceleration[:-1] == pytest.approx(top.acceleration[:-1], abs=0.01)
