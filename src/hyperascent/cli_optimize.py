@@ -285,15 +285,20 @@ def _node_study(surrogate, mach_start, mach_end, q, args, method, counts, accele
     (the same q bounds and fixed ends).
     """
     from hyperascent.trajectory.convergence import node_convergence
+    from hyperascent.trajectory.optimize import OWN_TURN_METHODS
 
     extra = {"acceleration": accelerations[0]} if method == "constant" else {}
     if method == "direct":
         extra["solver"], extra["starts"] = args.solver, args.starts
     if q == "free":
         extra.update(_free_options(args), dynamic_pressure_bounds=_free_bounds(surrogate, bounds))
+    own_turn = args.own_turn and method in OWN_TURN_METHODS
+    if own_turn:
+        extra["own_turn"] = True
     study = node_convergence(surrogate, mach_start, mach_end, q, args.fuel, method,
                              nodes=counts, **extra)
-    return {"method": method, "nodes": [int(n) for n in study.nodes],
+    return {"method": f"{method} (own turn)" if own_turn else method,
+            "nodes": [int(n) for n in study.nodes],
             "fuel_used_kg": [float(v) for v in study.fuel_used],
             "change_kg": [None if math.isnan(v) else float(v) for v in study.change],
             "observed_order": [None if math.isnan(v) else float(v)
@@ -431,7 +436,8 @@ def add_optimize_parser(subparsers, parser_class=None) -> argparse.ArgumentParse
                         help="price the direct, max_acceleration and constant schedules on "
                              "their own turns inside the solver (the normal balance; the "
                              "direct method's end accelerations held at the map-turn "
-                             "optimum's); the other methods keep the map's turn")
+                             "optimum's), --convergence too; the other methods keep the "
+                             "map's turn")
     parser.add_argument("--convergence", metavar="N1,N2,...",
                         help="also optimise the first method at these node counts and print "
                         "the change, the observed order and Richardson's error estimate "

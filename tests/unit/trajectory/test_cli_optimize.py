@@ -305,6 +305,12 @@ def test_own_turn_rows_are_priced_on_their_own_turns(capsys, tmp_path):
                                                                   rel=1e-8)
     assert rows["direct (own turn)"]["fuel_used_kg"] <= rows[
         "max_acceleration (own turn)"]["fuel_used_kg"] * (1 + 1e-9)
+    payload = run_json(capsys, "--map", str(path), "--method", "max_acceleration",
+                       "--nodes", "11", "--own-turn", "--convergence", "6,11,21")
+    study = payload["node_convergence"]
+    assert study["method"] == "max_acceleration (own turn)"
+    assert study["fuel_used_kg"][1] == pytest.approx(payload["results"][0]["fuel_used_kg"],
+                                                     rel=1e-12)
 
 
 @pytest.mark.parametrize(("args", "words"), [
