@@ -74,7 +74,7 @@ class TurningProblem:
             raise InputError("dynamic_pressure", "free", "a constant dynamic pressure "
                              "(the own-turn pricing of the solvers is for constant-q paths)")
         self.turns = ConstantQTurns(self.problem.path)
-        self.pricing = Pricing(self.problem.model, self.fuel_fraction_reach)
+        self.pricing = Pricing(self.problem.model, self.fuel_fraction_reach, self.empty_mass)
         self._key: bytes | None = None
 
     # the Problem's attributes the direct solver reads

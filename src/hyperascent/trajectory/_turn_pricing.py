@@ -8,8 +8,19 @@ model's first-order Taylor extension from the nearest point it covers,
 
     mdot(a', f') = mdot(a_n, f_n) + ∂mdot/∂a (a' − a_n) + ∂mdot/∂f (f' − f_n),
 
-a_n, f_n the nearest covered values (:func:`numpy.clip`); the envelope
-a_max(f') likewise, to first order in f. The flow's derivatives
+a_n, f_n the nearest covered values (:func:`numpy.clip`). The envelope past
+the fractions is the lower of two estimates: the first-order one,
+a_max(f_n) + ∂a_max/∂f (f' − f_n), and the thrust-limited scaling
+
+    a_max(f') = a_max(f_n) m_n / m',   m = m_e + f C,
+
+which holds the thrust minus drag of the nearest fraction's limit and so the force
+m (a + g sin γ_q(a)) = m a (1 + g k) (sin γ_q = a k, Eq. 10). A heavier vehicle needs
+more lift and so more drag, so the scaling is an upper bound past the top fraction;
+the first-order one follows the map's own slope, which the envelope's grid resolves
+poorly (on MAX-1B's refined map at Mach 4.91 it falls by 0.465 m/s² from f = 0.3 to
+0.5, less than the 0.70 m/s² of the scaling: both lines' tops are quantised to half
+a step). The flow's derivatives
 there need the model's mixed ∂²mdot/∂a∂f, taken by a central difference of
 the model's analytic gradient (``MIXED_STEP`` of the axis's span, within it).
 """
@@ -42,11 +53,16 @@ class Pricing:
         has them, else [0, 1] and [0, inf)).
     reach : float
         How far past the model's fuel fractions f' may lie and be priced [-].
+    empty_mass : float, optional
+        m_e [kg]: with it the envelope past the fractions is also bounded by the
+        thrust-limited scaling (module docstring).
     """
 
-    def __init__(self, model, reach: float):
+    def __init__(self, model, reach: float, empty_mass: float | None = None):
         self.model = model
         self.reach = reach
+        self.empty_mass = empty_mass
+        self.capacity = float(getattr(model, "fuel_capacity", math.nan))
         self.low, self.high = getattr(model, "fuel_fraction_range", (0.0, 1.0))
         self.a_low, self.a_high = getattr(model, "acceleration_range", (0.0, math.inf))
         self.a_reach = ACCELERATION_REACH * (self.a_high - self.a_low)
@@ -61,32 +77,47 @@ class Pricing:
         return (np.abs(self.extension(fraction)) <= self.reach) & (np.abs(past) <= self.a_reach)
 
     def envelope(self, mach, fraction, dynamic_pressure) -> np.ndarray:
-        """a_max(M, f', q), first order in f past the model's fractions [m/s^2].
+        """a_max(M, f', q), past the model's fractions the lower estimate [m/s^2].
 
-        a_max(f_n) + ∂a_max/∂f (f' − f_n), f_n the nearest fraction the model has and
-        the slope :meth:`envelope_slope`'s there (one-sided at the axis's ends).
+        Inside them the model's; past them the lower of a_max(f_n) + ∂a_max/∂f (f' − f_n)
+        (the slope one-sided at the axis's end) and, with ``empty_mass``, the
+        thrust-limited a_max(f_n) m_n / m' (module docstring).
         """
-        nearest = np.clip(fraction, self.low, self.high)
-        top = np.asarray(self.model.max_acceleration(mach, nearest, dynamic_pressure),
-                         dtype=float)
-        past = np.asarray(fraction, dtype=float) - nearest
-        if np.any(past != 0.0):
-            top = top + self.envelope_slope(mach, nearest, dynamic_pressure) * past
-        return top
+        return self._envelope_and_slope(mach, fraction, dynamic_pressure, slope=False)[0]
 
     def envelope_slope(self, mach, fraction, dynamic_pressure) -> np.ndarray:
-        """∂a_max/∂f of :meth:`envelope` [m/s^2]: a central difference within the fractions.
+        """∂a_max/∂f' of :meth:`envelope` [m/s^2].
 
-        ``MIXED_STEP`` of the fractions' span each side of the nearest fraction, one-sided
-        at their ends (the slope of the extension past them).
+        Inside the fractions a central difference ``MIXED_STEP`` of their span each side
+        (one-sided at their ends); past them the slope of the estimate taken.
         """
+        return self._envelope_and_slope(mach, fraction, dynamic_pressure)[1]
+
+    def _envelope_and_slope(self, mach, fraction, dynamic_pressure, slope: bool = True):
+        """(envelope, its slope in f' or None when not asked and not needed) [m/s^2]."""
+        fraction = np.asarray(fraction, dtype=float)
         nearest = np.clip(fraction, self.low, self.high)
+        model = self.model
+        top = np.asarray(model.max_acceleration(mach, nearest, dynamic_pressure), dtype=float)
+        past = fraction - nearest
+        if not slope and not np.any(past != 0.0):
+            return top, None
         step = MIXED_STEP * (self.high - self.low)
         up, down = np.minimum(nearest + step, self.high), np.maximum(nearest - step, self.low)
-        model = self.model
-        return (np.asarray(model.max_acceleration(mach, up, dynamic_pressure), dtype=float)
-                - np.asarray(model.max_acceleration(mach, down, dynamic_pressure), dtype=float)
-                ) / (up - down)
+        gradient = (np.asarray(model.max_acceleration(mach, up, dynamic_pressure), dtype=float)
+                    - np.asarray(model.max_acceleration(mach, down, dynamic_pressure),
+                                 dtype=float)) / (up - down)
+        if not np.any(past != 0.0):
+            return top, gradient
+        linear = top + gradient * past
+        if self.empty_mass is None or not math.isfinite(self.capacity):
+            return linear, gradient
+        mass_near = self.empty_mass + nearest * self.capacity
+        mass = self.empty_mass + fraction * self.capacity
+        scaled = top * mass_near / mass
+        scaled_slope = -top * mass_near * self.capacity / mass**2
+        use = (past != 0.0) & (scaled < linear)
+        return np.where(use, scaled, linear), np.where(use, scaled_slope, gradient)
 
     def envelope_margin(self, mach, acceleration, fraction, dynamic_pressure):
         """:meth:`envelope` at f' less a' [m/s^2]."""

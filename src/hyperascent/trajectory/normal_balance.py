@@ -167,7 +167,7 @@ def normal_balance(trajectory, model, *, empty_mass: float | None = None,
     m_e = float(require_in_range("empty_mass", empty_mass, 0.0, low_inclusive=False,
                                  unit="kg"))
     pricing = Pricing(model, float(require_in_range("fuel_fraction_reach",
-                                                     fuel_fraction_reach, 0.0, 1.0)))
+                                                     fuel_fraction_reach, 0.0, 1.0)), m_e)
     t = trajectory
     speed, altitude = np.asarray(t.speed, dtype=float), np.asarray(t.altitude, dtype=float)
     if speed.size < 2:

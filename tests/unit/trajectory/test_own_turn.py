@@ -207,8 +207,8 @@ def test_own_turn_direct_optimum_is_that_of_the_paths_own_forces(interior):
 def test_max1b_own_turn_optimum_rides_its_envelope(max1b):
     """MAX-1B refined map, 100 kPa, half tanks: the own-turn optimum is on the own-turn
     envelope, as the map-turn optimum is on the map's, and costs more than the map's turn.
-    Measured (session 23): 1896.8 kg against 1892.6 kg (map's turn) and 1898.3 kg (the
-    map-turn optimum priced with its turns, 0.05 m/s^2 past the own-turn envelope)."""
+    Measured (session 23): 1898.0 kg against 1892.6 kg (map's turn) and 1898.3 kg (the
+    map-turn optimum priced with its turns, past the own-turn envelope)."""
     own = optimize_ascent(max1b, 4.5, 7.0, 100e3, 0.5, nodes=26, own_turn=True)
     top = optimize_ascent(max1b, 4.5, 7.0, 100e3, 0.5, "max_acceleration", nodes=26,
                           own_turn=True)
@@ -271,3 +271,21 @@ def test_own_turn_optimum_stays_where_the_map_prices_it(max1b):
     assert balance.fuel_fraction.max() <= 0.6 + 1e-9
     assert own.fuel_used <= top.fuel_used * (1 + 1e-9)
     assert own.acceleration[:-1] == pytest.approx(top.acceleration[:-1], abs=0.01)
+
+
+@pytest.mark.parametrize("fraction", [0.56, 0.62, 0.24])
+def test_envelope_past_the_fractions_is_the_lower_estimate(max1b, fraction):
+    """Past the map's fractions a_max is the lower of the first-order extension and the
+    thrust-limited scaling a_max(f_n) m_n / m'; its slope is that estimate's."""
+    pricing = Pricing(max1b, 0.1, EMPTY)
+    mach = np.array([4.91, 5.5, 6.5])
+    near = min(max(fraction, 0.3), 0.5)
+    top = max1b.max_acceleration(mach, near, 100e3)
+    scaled = top * (EMPTY + near * CAPACITY) / (EMPTY + fraction * CAPACITY)
+    linear = Pricing(max1b, 0.1).envelope(mach, fraction, 100e3)
+    assert pricing.envelope(mach, fraction, 100e3) == pytest.approx(np.minimum(scaled, linear),
+                                                                    rel=1e-12)
+    h = 1e-6
+    expected = (pricing.envelope(mach, fraction + h, 100e3)
+                - pricing.envelope(mach, fraction - h, 100e3)) / (2 * h)
+    assert pricing.envelope_slope(mach, fraction, 100e3) == pytest.approx(expected, rel=1e-5)
