@@ -289,3 +289,24 @@ def test_envelope_past_the_fractions_is_the_lower_estimate(max1b, fraction):
     expected = (pricing.envelope(mach, fraction + h, 100e3)
                 - pricing.envelope(mach, fraction - h, 100e3)) / (2 * h)
     assert pricing.envelope_slope(mach, fraction, 100e3) == pytest.approx(expected, rel=1e-5)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("node", "measured"), [(3, 0.00167)])
+def test_max1b_own_turn_optimum_re_trimmed_on_its_own_turn(max1b, node, measured):
+    """The full MAX-1B trimmed at a node of the 100 kPa own-turn optimum on that node's own
+    γ and γ̇: the fuel flow the solver priced it with, to the 2 % of issue 9 (measured,
+    session 23: +0.17 % at Mach 4.81, ν = 1.057; about 30 s)."""
+    from hyperascent.flight.trim import trim
+    from hyperascent.vehicle import load_vehicle
+
+    own = optimize_ascent(max1b, 4.5, 7.0, 100e3, 0.5, nodes=26, own_turn=True)
+    balance = normal_balance(own, max1b)
+    result = trim(load_vehicle("max1b"), own.mach[node], own.dynamic_pressure[node],
+                  own.acceleration[node], own.fuel_fraction[node],
+                  flight_path_angle=float(own.flight_path_angle[node]),
+                  flight_path_rate=float(balance.flight_path_rate[node]))
+    assert result.converged
+    change = result.fuel_mass_flow / own.fuel_mass_flow[node] - 1.0
+    assert change == pytest.approx(measured, abs=5e-4)
+    assert abs(change) < 0.02
