@@ -12,7 +12,9 @@ node at the map point that holds its own turn (:mod:`~hyperascent.trajectory.nor
 a_i−1, a_i, a_i+1 and not of the fuel), extended to first order past the map's
 axes as :func:`~hyperascent.trajectory.normal_balance.normal_balance` does
 (:class:`~hyperascent.trajectory._turn_pricing.Pricing`). The envelope is the
-equivalent point's, a_i / ν_i <= a_max(M_i, f'_i, q).
+equivalent point's, a_i / ν_i <= a_max(M_i, f'_i, q), and the direct solver also
+keeps every equivalent point within the model's reach
+(:meth:`TurningProblem.inequalities`).
 
 Its fuel recursion is Eq. (15) as in ``Problem``; the forward sensitivities
 are the same with the row α_i (∂r_i/∂a at fixed fuel) no longer on the
