@@ -19,7 +19,7 @@ m (a + g sin γ_q(a)) = m a (1 + g k) (sin γ_q = a k, Eq. 10). A heavier vehicl
 more lift and so more drag, so the scaling is an upper bound past the top fraction;
 the first-order one follows the map's own slope, which the envelope's grid resolves
 poorly (on MAX-1B's refined map at Mach 4.91 it falls by 0.465 m/s² from f = 0.3 to
-0.5, less than the 0.70 m/s² of the scaling: both lines' tops are quantised to half
+0.5, less than the 0.78 m/s² of the scaling: both lines' tops are quantised to half
 a step). The flow's derivatives
 there need the model's mixed ∂²mdot/∂a∂f, taken by a central difference of
 the model's analytic gradient (``MIXED_STEP`` of the axis's span, within it).
