@@ -153,16 +153,14 @@ def _row(name, trajectory, surrogate=None) -> dict:
 
 def _normal_balance(trajectory, surrogate) -> dict:
     """Price the schedule with its turns' lift (hyperascent.trajectory.normal_balance)."""
-    from hyperascent.trajectory.normal_balance import normal_balance
+    from hyperascent.trajectory.normal_balance import turn_summary
 
-    try:
-        balance = normal_balance(trajectory, surrogate)
-    except HyperAscentError as error:
-        return {"normal_balance_fuel_kg": None, "normal_balance_note": str(error)}
-    fuel, span = balance.fuel_used, balance.mass_ratio_range
-    return {"normal_balance_fuel_kg": float(fuel) if math.isfinite(fuel) else None,
-            "normal_balance_uncovered_nodes": balance.nodes_off_the_map,
-            "normal_balance_mass_ratio": list(span) if span else None}
+    summary = turn_summary(trajectory, surrogate)
+    if "error" in summary:
+        return {"normal_balance_fuel_kg": None, "normal_balance_note": summary["error"]}
+    return {"normal_balance_fuel_kg": summary["fuel_kg"],
+            "normal_balance_uncovered_nodes": summary["nodes_off_the_map"],
+            "normal_balance_mass_ratio": summary["mass_ratio_range"]}
 
 
 def _failed_row(name, nodes, error) -> dict:

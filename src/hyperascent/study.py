@@ -171,7 +171,7 @@ def _simulate(vehicle, surrogate, grid: StudyGrid, best, force_settings, progres
     Returns (simulation, message, the schedule's fuel priced with its own turns [kg]
     by :func:`~hyperascent.trajectory.normal_balance.normal_balance`, or None).
     """
-    from hyperascent.trajectory.normal_balance import normal_balance
+    from hyperascent.trajectory.normal_balance import turn_summary
     from hyperascent.trajectory.optimize import optimize_ascent
     from hyperascent.trajectory.simulate import simulate
 
@@ -187,12 +187,8 @@ def _simulate(vehicle, surrogate, grid: StudyGrid, best, force_settings, progres
                          force_settings=force_settings)
     except HyperAscentError as error:
         return None, f"The time-domain check could not run: {error}", None
-    try:
-        turns = normal_balance(schedule, surrogate,
-                               empty_mass=vehicle.mass_properties(0.0).mass).fuel_used
-    except HyperAscentError:
-        turns = math.nan
-    return flown, "", (float(turns) if math.isfinite(turns) else None)
+    turns = turn_summary(schedule, surrogate, empty_mass=vehicle.mass_properties(0.0).mass)
+    return flown, "", turns["fuel_kg"]
 
 
 def _best(runs):
@@ -215,16 +211,14 @@ def _free_row(trajectory, message: str, surrogate=None, empty_mass=None) -> dict
 
 def _with_turns(trajectory, surrogate, empty_mass) -> dict:
     """Price the path with its own turns' lift (:mod:`~hyperascent.trajectory.normal_balance`)."""
-    from hyperascent.trajectory.normal_balance import normal_balance
+    from hyperascent.trajectory.normal_balance import turn_summary
 
-    try:
-        balance = normal_balance(trajectory, surrogate, empty_mass=empty_mass)
-    except HyperAscentError as error:
-        return {"fuel_with_turns_kg": None, "turns_message": str(error)}
-    fuel, span = balance.fuel_used, balance.mass_ratio_range
-    return {"fuel_with_turns_kg": float(fuel) if math.isfinite(fuel) else None,
-            "mass_ratio_range": list(span) if span else None,
-            "nodes_off_the_map": balance.nodes_off_the_map}
+    summary = turn_summary(trajectory, surrogate, empty_mass=empty_mass)
+    if "error" in summary:
+        return {"fuel_with_turns_kg": None, "turns_message": summary["error"]}
+    return {"fuel_with_turns_kg": summary["fuel_kg"],
+            "mass_ratio_range": summary["mass_ratio_range"],
+            "nodes_off_the_map": summary["nodes_off_the_map"]}
 
 
 def _own_turn_rows(surrogate, grid: StudyGrid, runs) -> list[dict]:

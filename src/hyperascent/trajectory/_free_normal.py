@@ -47,12 +47,15 @@ import numpy as np
 
 from hyperascent.errors import ConvergenceError, InputError, require_in_range
 from hyperascent.flight.condition import FlightCondition
-from hyperascent.flight.constant_q import flight_path_angle, flight_path_rate
+from hyperascent.flight.constant_q import altitude_derivatives
 from hyperascent.flight.eom import derivatives
 
-__all__ = ["NormalEquivalent", "free_fall_normal", "map_normal", "normal_equivalent"]
+__all__ = ["MapTurn", "NormalEquivalent", "equivalent_fraction", "free_fall_normal",
+           "free_fall_parts", "map_normal", "normal_equivalent"]
 
 _NO_FORCE = np.zeros(3)
+#: Second flight-path angle at which n_0 is evaluated to find its parts A and B [rad].
+_PROBE_ANGLE = 0.05
 
 
 class _UnitMass:
@@ -89,6 +92,89 @@ def free_fall_normal(mach, altitude, path_angle) -> np.ndarray:
     return out
 
 
+def free_fall_parts(mach, altitude) -> tuple[np.ndarray, np.ndarray]:
+    """Return (A, B) with n_0(γ) = A cos γ + B exactly, from two evaluations [m/s^2].
+
+    For flight due east on the equator gravity and the centrifugal terms of
+    :func:`free_fall_normal` scale with cos γ, and the Coriolis term 2 ω V does not
+    (checked against the equations of motion to 1e-11 m/s^2 at any γ): so n_0 at
+    γ = 0 and at one probe angle give both parts, and every further γ is closed form.
+    """
+    level = free_fall_normal(mach, altitude, 0.0)
+    probe = free_fall_normal(mach, altitude, _PROBE_ANGLE)
+    cosine = (level - probe) / (1.0 - np.cos(_PROBE_ANGLE))
+    return cosine, level - cosine
+
+
+def equivalent_fraction(mass_ratio, fuel_fraction, empty_mass: float, capacity: float):
+    """Return f' = ν f + (ν − 1) m_e / C of the equivalent map point [-] (module docstring)."""
+    return mass_ratio * fuel_fraction + (mass_ratio - 1.0) * empty_mass / capacity
+
+
+@dataclass(frozen=True)
+class MapTurn:
+    """The map's constant-q climb at given nodes, in closed form in a.
+
+    sin γ_q = a k (Eq. 10, k = (dh/dV)_q / V), γ̇_q cos γ_q = a² l (Eq. 12 at
+    constant a, l = (h'' − h'/V) / V, :func:`hyperascent.flight.constant_q.flight_path_rate`)
+    and n_0(γ) = A cos γ + B (:func:`free_fall_parts`): the atmosphere and the
+    equations of motion are evaluated once per node, not once per a.
+
+    Attributes
+    ----------
+    speed : numpy.ndarray
+        V [m/s].
+    slope : numpy.ndarray
+        k [s^2/m].
+    turn : numpy.ndarray
+        l [s^3/m^2].
+    cosine, constant : numpy.ndarray
+        A and B of n_0 [m/s^2].
+    """
+
+    speed: np.ndarray
+    slope: np.ndarray
+    turn: np.ndarray
+    cosine: np.ndarray
+    constant: np.ndarray
+
+    @classmethod
+    def at(cls, mach, speed, altitude, dynamic_pressure) -> MapTurn:
+        """Return the climb at nodes (M [-], V [m/s], h [m], q [Pa])."""
+        v = np.asarray(speed, dtype=float)
+        _h, dh, d2h = altitude_derivatives(v, dynamic_pressure)
+        cosine, constant = free_fall_parts(mach, altitude)
+        return cls(v, dh / v, (d2h - dh / v) / v, cosine, constant)
+
+    def angle(self, acceleration) -> np.ndarray:
+        """γ_q(a) = arcsin(a k) [rad], Eq. (10).
+
+        Raises
+        ------
+        InputError
+            If |a k| >= 1 (no such climb).
+        """
+        sine = np.asarray(acceleration, dtype=float) * self.slope
+        if np.any(np.abs(sine) >= 1.0):
+            raise InputError("acceleration", float(np.max(np.abs(acceleration))),
+                             "|a (dh/dV)_q / V| < 1 (sin γ of Eq. 10)")
+        return np.arcsin(sine)
+
+    def free_fall(self, angle) -> np.ndarray:
+        """n_0 = A cos γ + B [m/s^2] at γ ``angle`` [rad]."""
+        return self.cosine * np.cos(angle) + self.constant
+
+    def normal(self, acceleration) -> tuple[np.ndarray, np.ndarray]:
+        """(Q(a) = V γ̇_q(a) + n_0(γ_q(a)) [m/s^2], dQ/da [-]): F_n / m of the map's trim."""
+        x = np.asarray(acceleration, dtype=float)
+        c = np.cos(self.angle(x))
+        k2 = self.slope**2
+        value = self.speed * self.turn * x**2 / c + self.cosine * c + self.constant
+        derivative = (self.speed * self.turn * (2.0 * x / c + x**3 * k2 / c**3)
+                      - self.cosine * x * k2 / c)
+        return value, derivative
+
+
 def map_normal(mach, speed, altitude, acceleration, dynamic_pressure) -> np.ndarray:
     """F_n / m of the map's trim at (M, a, q): V γ̇_q(a) + n_0(γ_q(a)) [m/s^2].
 
@@ -104,11 +190,10 @@ def map_normal(mach, speed, altitude, acceleration, dynamic_pressure) -> np.ndar
     Returns
     -------
     numpy.ndarray
-        With γ_q and γ̇_q of Eqs. (11) and (12) at constant a, as the map's trims.
+        With γ_q and γ̇_q of Eqs. (11) and (12) at constant a, as the map's trims
+        (:class:`MapTurn`).
     """
-    angle = flight_path_angle(speed, acceleration, dynamic_pressure)
-    rate = flight_path_rate(speed, acceleration, dynamic_pressure)
-    return np.asarray(speed, dtype=float) * rate + free_fall_normal(mach, altitude, angle)
+    return MapTurn.at(mach, speed, altitude, dynamic_pressure).normal(acceleration)[0]
 
 
 @dataclass(frozen=True)
@@ -172,15 +257,15 @@ def normal_equivalent(mach, speed, altitude, dynamic_pressure, acceleration, fac
         require_in_range(name, value, 0.0, low_inclusive=False, unit="kg")
     speed = np.asarray(speed, dtype=float)
     tangential = np.asarray(factor, dtype=float) * np.asarray(acceleration, dtype=float)
-    path = speed * np.asarray(path_angle_rate, dtype=float) + free_fall_normal(
-        mach, altitude, path_angle)
+    climb = MapTurn.at(mach, speed, altitude, dynamic_pressure)  # once; sweeps closed form
+    path = speed * np.asarray(path_angle_rate, dtype=float) + climb.free_fall(path_angle)
     if np.any(path <= 0.0):
         raise InputError("flight_path_rate", float(np.min(path)),
                          "a turn that leaves the lift positive (V dγ/dt + n_0 > 0 m/s^2)")
     ratio = np.ones(np.broadcast(speed, tangential, path).shape)
     for _ in range(max_sweeps):
         try:
-            new = path / map_normal(mach, speed, altitude, tangential / ratio, dynamic_pressure)
+            new = path / climb.normal(tangential / ratio)[0]
         except InputError as error:  # a' = κ a / ν left every constant-q climb: diverged
             raise ConvergenceError(f"the mass ratio ν diverged (a' = κ a / ν reached "
                                    f"{error.value}, beyond any constant-q climb)") from None
@@ -193,4 +278,4 @@ def normal_equivalent(mach, speed, altitude, dynamic_pressure, acceleration, fac
                                f"{max_sweeps} sweeps")
     fraction = np.asarray(fuel_fraction, dtype=float)
     return NormalEquivalent(tangential / ratio,
-                            ratio * fraction + (ratio - 1.0) * empty_mass / capacity, ratio)
+                            equivalent_fraction(ratio, fraction, empty_mass, capacity), ratio)

@@ -234,25 +234,16 @@ class Problem:
         down = np.maximum(f - _ENVELOPE_STEP, low)
         return (self.envelope(node, up) - self.envelope(node, down)) / (up - down)
 
-    def margin(self, acceleration, profile: FuelProfile) -> np.ndarray:
-        """a_max(M_i, f_i, q_i) − a_i along a schedule and its fuel [m/s^2] (>= 0: feasible)."""
+    def inequalities(self, acceleration, profile: FuelProfile) -> np.ndarray:
+        """Return the direct solver's constraints g(a) >= 0: a_max(M_i, f_i, q_i) − a_i [m/s^2]."""
         return self.envelope(np.arange(self.path.size), profile.fraction) \
             - np.asarray(acceleration, dtype=float)
 
-    def margin_jacobian(self, acceleration, profile: FuelProfile, sens: np.ndarray
-                        ) -> np.ndarray:
-        """∂(margin_i)/∂a_j = ∂a_max/∂f_i (−S_ij / C) − δ_ij [-] (``sens``: :meth:`sensitivity`)."""
-        slope = np.nan_to_num(self.envelope_slope(np.arange(self.path.size), profile.fraction))
-        return slope[:, None] * (-sens / self.capacity) - np.eye(self.path.size)
-
-    def inequalities(self, acceleration, profile: FuelProfile) -> np.ndarray:
-        """Return the direct solver's constraints g(a) >= 0: the :meth:`margin` [m/s^2]."""
-        return self.margin(acceleration, profile)
-
     def inequality_jacobian(self, acceleration, profile: FuelProfile, sens: np.ndarray
                             ) -> np.ndarray:
-        """∂g/∂a of :meth:`inequalities` [-]: the :meth:`margin_jacobian`."""
-        return self.margin_jacobian(acceleration, profile, sens)
+        """∂g_i/∂a_j = ∂a_max/∂f_i (−S_ij / C) − δ_ij [-] (``sens``: :meth:`sensitivity`)."""
+        slope = np.nan_to_num(self.envelope_slope(np.arange(self.path.size), profile.fraction))
+        return slope[:, None] * (-sens / self.capacity) - np.eye(self.path.size)
 
     def project(self, acceleration) -> np.ndarray:
         """Put a schedule on the envelope where it lies above it (:meth:`follow_envelope`)."""

@@ -36,11 +36,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hyperascent.errors import ConvergenceError, InputError
+from hyperascent.trajectory._free_normal import equivalent_fraction
 from hyperascent.trajectory._optimize_path import flight_path_angle
 from hyperascent.trajectory._optimize_problem import FuelProfile, Problem, sweep_fuel
 from hyperascent.trajectory._turn_pricing import Pricing
 from hyperascent.trajectory._turns import ConstantQTurns
-from hyperascent.trajectory.fuel import fuel_history
+from hyperascent.trajectory.fuel import node_fuel_history
 from hyperascent.trajectory.schedule import trajectory_on_path
 
 __all__ = ["TurningProblem", "turning_trajectory"]
@@ -116,8 +117,8 @@ class TurningProblem:
         return self._ratio
 
     def equivalent_fraction(self, nu, fraction) -> np.ndarray:
-        """Return f' = ν f + (ν − 1) m_e / C [-]."""
-        return nu * fraction + (nu - 1.0) * self.empty_mass / self.capacity
+        """Return f' = ν f + (ν − 1) m_e / C [-] (:func:`._free_normal.equivalent_fraction`)."""
+        return equivalent_fraction(nu, fraction, self.empty_mass, self.capacity)
 
     def _flow(self, a, nu, fraction) -> np.ndarray:
         p = self.path
@@ -377,16 +378,12 @@ def turning_trajectory(turning: TurningProblem, acceleration, *, method: str, co
     path = turning.path
     a = np.asarray(acceleration, dtype=float)
     nu = turning.ratio(a)[0]
-    node = {float(v): i for i, v in enumerate(path.speed)}
-
-    def flow(v, _a, fraction):
-        i = node[float(v)]
-        return float(turning.pricing.flow(path.mach[i], a[i] / nu[i],
-                                          turning.equivalent_fraction(nu[i], fraction),
-                                          path.dynamic_pressure[i]))
-
-    history = fuel_history(path.speed, a, flow, fuel_fraction_start=turning.fuel_fraction_start,
-                           tank_mass=turning.capacity, tolerance=turning.problem.tolerance)
+    history = node_fuel_history(
+        path.speed, a, lambda i, fraction: turning.pricing.flow(
+            path.mach[i], a[i] / nu[i], turning.equivalent_fraction(nu[i], fraction),
+            path.dynamic_pressure[i]),
+        fuel_fraction_start=turning.fuel_fraction_start, tank_mass=turning.capacity,
+        tolerance=turning.problem.tolerance)
     f_eq = turning.equivalent_fraction(nu, history.fuel_fraction)
     covered = turning.pricing.covered(f_eq, a / nu)
     message = f"{message}; own turns: ν {nu.min():.4f}–{nu.max():.4f}"

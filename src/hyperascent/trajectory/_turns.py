@@ -21,8 +21,8 @@ balance is the map's at the mass ratio ν_i (:mod:`~hyperascent.trajectory._free
 
 with the free-fall normal of flight due east on the equator, which is exactly
 n_0,i(γ) = A_i cos γ + B_i (gravity and the centrifugal terms scale with cos γ,
-the Coriolis term 2 ω V does not; A_i and B_i from two evaluations of
-:func:`~hyperascent.trajectory._free_normal.free_fall_normal`). ν_i is the
+the Coriolis term 2 ω V does not; A_i and B_i from
+:func:`~hyperascent.trajectory._free_normal.free_fall_parts`). ν_i is the
 fixed point ν ← P_i / Q_i(a_i / ν), and by the implicit-function theorem
 
     ∂ν_i/∂a_j = (∂P_i/∂a_j − δ_ij Q_i'(x)) / (Q_i(x) − x Q_i'(x)),   x = a_i / ν_i,
@@ -38,15 +38,10 @@ from __future__ import annotations
 import numpy as np
 
 from hyperascent.errors import ConvergenceError, InputError
-from hyperascent.flight.constant_q import altitude_derivatives
-from hyperascent.trajectory._free_normal import free_fall_normal
+from hyperascent.trajectory._free_normal import MapTurn
 from hyperascent.trajectory._optimize_path import Path
 
 __all__ = ["ConstantQTurns", "chord_matrix"]
-
-#: Second flight-path angle at which n_0 is evaluated to find A and B [rad].
-_PROBE_ANGLE = 0.05
-
 
 def chord_matrix(speed) -> np.ndarray:
     """D with (D y)_i = (y_i+1 − y_i−1) / (V_i+1 − V_i−1), one-sided chords at the ends [s/m].
@@ -87,28 +82,18 @@ class ConstantQTurns:
     """
 
     def __init__(self, path: Path, tolerance: float = 1e-13, max_sweeps: int = 60):
-        self.speed = np.asarray(path.speed, dtype=float)
-        _h, dh, d2h = altitude_derivatives(self.speed, path.dynamic_pressure)
-        self.slope = dh / self.speed  # k: sin γ = a k
-        self.turn = (d2h - dh / self.speed) / self.speed  # l: γ̇_q cos γ_q = a² l
-        level = free_fall_normal(path.mach, path.altitude, 0.0)
-        probe = free_fall_normal(path.mach, path.altitude, _PROBE_ANGLE)
-        self.cosine_part = (level - probe) / (1.0 - np.cos(_PROBE_ANGLE))  # A
-        self.constant_part = level - self.cosine_part  # B
+        self.climb = MapTurn.at(path.mach, path.speed, path.altitude, path.dynamic_pressure)
+        self.speed, self.slope = self.climb.speed, self.climb.slope
         self.chord = chord_matrix(self.speed)
         self.tolerance, self.max_sweeps = tolerance, max_sweeps
 
     def free_fall(self, angle) -> np.ndarray:
         """n_0 = A cos γ + B at the nodes [m/s^2]."""
-        return self.cosine_part * np.cos(angle) + self.constant_part
+        return self.climb.free_fall(angle)
 
     def angle(self, acceleration) -> np.ndarray:
         """γ_q(a) = arcsin(a k) at the nodes [rad], Eq. (10)."""
-        sine = np.asarray(acceleration, dtype=float) * self.slope
-        if np.any(np.abs(sine) >= 1.0):
-            raise InputError("acceleration", float(np.max(np.abs(acceleration))),
-                             "|a (dh/dV)_q / V| < 1 (sin γ of Eq. 10)")
-        return np.arcsin(sine)
+        return self.climb.angle(acceleration)
 
     def path_normal(self, acceleration) -> tuple[np.ndarray, np.ndarray]:
         """(P = V γ̇ + n_0(γ) [m/s^2], ∂P_i/∂a_j [-]) of the schedule ``acceleration`` [m/s^2]."""
@@ -119,19 +104,9 @@ class ConstantQTurns:
         gamma_slope = self.slope / np.cos(gamma)
         jacobian = (self.speed * a)[:, None] * self.chord * gamma_slope[None, :]
         jacobian[np.diag_indices_from(jacobian)] += (self.speed * d_gamma
-                                                     - self.cosine_part * np.sin(gamma)
+                                                     - self.climb.cosine * np.sin(gamma)
                                                      * gamma_slope)
         return normal, jacobian
-
-    def map_normal(self, acceleration) -> tuple[np.ndarray, np.ndarray]:
-        """(Q(x) [m/s^2], Q'(x) [-]) of the map's trims at accelerations x [m/s^2]."""
-        x = np.asarray(acceleration, dtype=float)
-        c = np.cos(self.angle(x))
-        k2 = self.slope**2
-        value = self.speed * self.turn * x**2 / c + self.free_fall(np.arccos(c))
-        derivative = (self.speed * self.turn * (2.0 * x / c + x**3 * k2 / c**3)
-                      - self.cosine_part * x * k2 / c)
-        return value, derivative
 
     def ratio(self, acceleration) -> tuple[np.ndarray, np.ndarray]:
         """Return (ν [-], ∂ν_i/∂a_j [s^2/m]) of a schedule ``acceleration`` [m/s^2].
@@ -151,7 +126,7 @@ class ConstantQTurns:
                              "(V dγ/dt + n_0 > 0 m/s^2 at every node)")
         nu = np.ones_like(a)
         for _ in range(self.max_sweeps):
-            new = path_value / self.map_normal(a / nu)[0]
+            new = path_value / self.climb.normal(a / nu)[0]
             settled = bool(np.all(np.abs(new - nu) <= self.tolerance))
             nu = new
             if settled:
@@ -160,7 +135,7 @@ class ConstantQTurns:
             raise ConvergenceError(f"the mass ratio ν did not settle to {self.tolerance:g} "
                                    f"in {self.max_sweeps} sweeps")
         x = a / nu
-        value, derivative = self.map_normal(x)
+        value, derivative = self.climb.normal(x)
         jacobian = path_jacobian.copy()
         jacobian[np.diag_indices_from(jacobian)] -= derivative
         return nu, jacobian / (value - x * derivative)[:, None]

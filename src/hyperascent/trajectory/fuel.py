@@ -33,7 +33,7 @@ import numpy as np
 
 from hyperascent.errors import ConvergenceError, InputError, require_in_range
 
-__all__ = ["FuelHistory", "fuel_history", "fuel_used", "segment_times"]
+__all__ = ["FuelHistory", "fuel_history", "fuel_used", "node_fuel_history", "segment_times"]
 
 
 def _nodes(speed, acceleration) -> tuple[np.ndarray, np.ndarray]:
@@ -164,6 +164,31 @@ def fuel_history(speed, acceleration, fuel_mass_flow: Callable[[float, float, fl
         If a node's implicit equation does not converge.
     """
     v, a = _nodes(speed, acceleration)
+    return node_fuel_history(v, a, lambda i, f: fuel_mass_flow(v[i], a[i], f),
+                             fuel_fraction_start=fuel_fraction_start, tank_mass=tank_mass,
+                             tolerance=tolerance, max_iterations=max_iterations)
+
+
+def node_fuel_history(speed, acceleration, node_flow: Callable[[int, float], float], *,
+                      fuel_fraction_start: float, tank_mass: float, tolerance: float = 1e-10,
+                      max_iterations: int = 50) -> FuelHistory:
+    """:func:`fuel_history` with the fuel flow given node by node.
+
+    Parameters
+    ----------
+    speed, acceleration : array_like
+        As :func:`fuel_history`.
+    node_flow : callable
+        (node index i [-], fuel_fraction [-]) -> mdot_f at node i [kg/s]: for a
+        flow that depends on more than (V, a, f) at the node (its turn, say).
+    fuel_fraction_start, tank_mass, tolerance, max_iterations
+        As :func:`fuel_history`.
+
+    Returns
+    -------
+    FuelHistory
+    """
+    v, a = _nodes(speed, acceleration)
     f0 = float(require_in_range("fuel_fraction_start", fuel_fraction_start, 0.0, 1.0))
     tank = float(require_in_range("tank_mass", tank_mass, 0.0, low_inclusive=False, unit="kg"))
     n = v.size
@@ -176,12 +201,12 @@ def fuel_history(speed, acceleration, fuel_mass_flow: Callable[[float, float, fl
                              f"(it burns more than {f0 * tank:.6g} kg)")
         return left
 
-    mdot[0] = float(fuel_mass_flow(v[0], a[0], f0))
+    mdot[0] = float(node_flow(0, f0))
     for i in range(1, n):
         dv = v[i] - v[i - 1]
         guess = used[i - 1] + mdot[i - 1] / a[i - 1] * dv  # explicit Euler predictor
         for _ in range(max_iterations):
-            rate = float(fuel_mass_flow(v[i], a[i], fraction(guess)))
+            rate = float(node_flow(i, fraction(guess)))
             new = used[i - 1] + 0.5 * (mdot[i - 1] / a[i - 1] + rate / a[i]) * dv
             if abs(new - guess) <= tolerance:
                 break

@@ -42,15 +42,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hyperascent.errors import ConvergenceError, InputError, require_in_range
+from hyperascent.errors import ConvergenceError, HyperAscentError, InputError, require_in_range
 from hyperascent.flight.constant_q import flight_path_angle
 from hyperascent.trajectory._free_gravity import gravity
-from hyperascent.trajectory._free_normal import normal_equivalent
+from hyperascent.trajectory._free_normal import equivalent_fraction, normal_equivalent
 from hyperascent.trajectory._turn_pricing import ACCELERATION_REACH, Pricing
 from hyperascent.trajectory._turns import chord_matrix
-from hyperascent.trajectory.fuel import fuel_history
+from hyperascent.trajectory.fuel import node_fuel_history
 
-__all__ = ["ACCELERATION_REACH", "NormalBalance", "normal_balance"]
+__all__ = ["ACCELERATION_REACH", "NormalBalance", "normal_balance", "turn_summary"]
 
 
 @dataclass(frozen=True)
@@ -197,24 +197,18 @@ def normal_balance(trajectory, model, *, empty_mass: float | None = None,
             continue
         ratio[i], a_eq[i] = float(eq.mass_ratio), float(eq.acceleration)
 
-    def equivalent_fraction(f, node=slice(None)):
-        """Return f' = ν f + (ν − 1) m_e / C at node(s) ``node`` [-]."""
-        return ratio[node] * f + (ratio[node] - 1.0) * m_e / capacity
+    def equivalent(f, node=slice(None)):
+        """Return f' at node(s) ``node`` [-] (:func:`equivalent_fraction`)."""
+        return equivalent_fraction(ratio[node], f, m_e, capacity)
 
-    fraction, total = equivalent_fraction(np.asarray(t.fuel_fraction, dtype=float)), math.nan
+    fraction, total = equivalent(np.asarray(t.fuel_fraction, dtype=float)), math.nan
     covered = lifting & pricing.covered(fraction, a_eq)
     flow = np.full(mach.shape, np.nan)
     if covered.all():
-        node = {float(v): i for i, v in enumerate(speed)}
-
-        def node_flow(v, _a, f):
-            i = node[float(v)]
-            return float(pricing.flow(mach[i], a_eq[i], equivalent_fraction(f, i), q[i]))
-
-        history = fuel_history(speed, a, node_flow,
-                               fuel_fraction_start=float(t.fuel_fraction[0]),
-                               tank_mass=capacity)
-        fraction = equivalent_fraction(history.fuel_fraction)
+        history = node_fuel_history(
+            speed, a, lambda i, f: pricing.flow(mach[i], a_eq[i], equivalent(f, i), q[i]),
+            fuel_fraction_start=float(t.fuel_fraction[0]), tank_mass=capacity)
+        fraction = equivalent(history.fuel_fraction)
         covered = pricing.covered(fraction, a_eq)
         flow[covered] = history.fuel_mass_flow[covered]
         if covered.all():
@@ -228,18 +222,37 @@ def normal_balance(trajectory, model, *, empty_mass: float | None = None,
                                                   fraction[lifting], q[lifting])
     tangential = float(t.fuel_used)
     if getattr(t, "own_turn", False):  # priced on its own turn already: the map's turn here
-        index = {float(v): i for i, v in enumerate(speed)}
-
-        def map_turn_flow(v, a_node, f):
-            i = index[float(v)]
-            return float(pricing.flow(mach[i], factor[i] * a_node, f, q[i]))
-
-        tangential = fuel_history(speed, a, map_turn_flow,
-                                  fuel_fraction_start=float(t.fuel_fraction[0]),
-                                  tank_mass=capacity).total_fuel
+        tangential = node_fuel_history(
+            speed, a, lambda i, f: pricing.flow(mach[i], factor[i] * a[i], f, q[i]),
+            fuel_fraction_start=float(t.fuel_fraction[0]), tank_mass=capacity).total_fuel
     return NormalBalance(mass_ratio=ratio, flight_path_rate=rate,
                          acceleration=a_eq, fuel_fraction=fraction,
                          fuel_fraction_extension=pricing.extension(fraction),
                          covered=covered, envelope_margin=margin,
                          fuel_mass_flow=flow, fuel_used=total,
                          tangential_fuel_used=tangential)
+
+
+def turn_summary(trajectory, model, *, empty_mass: float | None = None) -> dict:
+    """Return a schedule's :func:`normal_balance` as a JSON-ready summary, never raising.
+
+    Parameters
+    ----------
+    trajectory, model, empty_mass
+        As :func:`normal_balance`.
+
+    Returns
+    -------
+    dict
+        ``fuel_kg`` (the fuel with the turns' lift [kg], None if a node is off the map),
+        ``mass_ratio_range`` ([least, largest] ν [-] or None) and ``nodes_off_the_map``;
+        or, where the library refuses the schedule, ``fuel_kg`` None and ``error``.
+    """
+    try:
+        balance = normal_balance(trajectory, model, empty_mass=empty_mass)
+    except HyperAscentError as error:
+        return {"fuel_kg": None, "error": str(error)}
+    fuel, span = balance.fuel_used, balance.mass_ratio_range
+    return {"fuel_kg": float(fuel) if math.isfinite(fuel) else None,
+            "mass_ratio_range": list(span) if span else None,
+            "nodes_off_the_map": balance.nodes_off_the_map}

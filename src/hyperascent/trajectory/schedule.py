@@ -16,7 +16,7 @@ import xarray as xr
 
 from hyperascent.trajectory._optimize_path import flight_path_angle
 from hyperascent.trajectory._optimize_problem import Problem
-from hyperascent.trajectory.fuel import fuel_history
+from hyperascent.trajectory.fuel import node_fuel_history
 
 __all__ = ["Trajectory", "build_trajectory", "trajectory_on_path"]
 
@@ -154,12 +154,9 @@ def build_trajectory(problem: Problem, acceleration, *, method: str, converged: 
     path = problem.path
     a = np.asarray(acceleration, dtype=float)
 
-    def flow(v, acc, fraction):
-        node = int(np.argmin(np.abs(path.speed - v)))
-        return float(problem.flow(node, acc, fraction))
-
-    history = fuel_history(path.speed, a, flow, fuel_fraction_start=problem.fuel_fraction_start,
-                           tank_mass=problem.capacity, tolerance=problem.tolerance)
+    history = node_fuel_history(path.speed, a, lambda i, f: problem.flow(i, a[i], f),
+                                fuel_fraction_start=problem.fuel_fraction_start,
+                                tank_mass=problem.capacity, tolerance=problem.tolerance)
     envelope = problem.envelope(np.arange(path.size), history.fuel_fraction)
     if free_altitude:
         sine = a * np.gradient(path.altitude, path.speed) / path.speed

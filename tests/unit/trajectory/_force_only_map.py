@@ -15,10 +15,11 @@ import math
 import numpy as np
 
 from hyperascent.flight.constant_q import flight_path_angle
-from hyperascent.trajectory import Surrogate, fuel_history
+from hyperascent.trajectory import Surrogate
 from hyperascent.trajectory._free_gravity import gravity
 from hyperascent.trajectory._free_normal import free_fall_normal, map_normal
 from hyperascent.trajectory._optimize_path import speed_and_altitude
+from hyperascent.trajectory.fuel import node_fuel_history
 
 EMPTY, CAPACITY = 19300.0, 23800.0  # MAX-1A's masses [kg] (Table 1)
 
@@ -64,12 +65,9 @@ def path_fuel(flow, mach, speed, altitude, acceleration, gamma, fuel_fraction_st
     rate = chord_rate(a, gamma, speed)
     normal = speed * rate + free_fall_normal(mach, altitude, gamma)
     tangential = a + gravity(altitude) * np.sin(gamma)
-    node = {float(v): i for i, v in enumerate(speed)}
-
-    def truth(v, _a, f):
-        i = node[float(v)]
+    def truth(i, f):
         mass = EMPTY + f * CAPACITY
         return float(flow(mass * tangential[i], mass * normal[i], mass))
 
-    return fuel_history(speed, a, truth, fuel_fraction_start=fuel_fraction_start,
-                        tank_mass=CAPACITY)
+    return node_fuel_history(speed, a, truth, fuel_fraction_start=fuel_fraction_start,
+                             tank_mass=CAPACITY)

@@ -21,12 +21,15 @@ from hypothesis import strategies as st
 from scipy.optimize import minimize
 
 from hyperascent.errors import InputError
-from hyperascent.flight.constant_q import flight_path_angle
+from hyperascent.flight.constant_q import flight_path_angle, flight_path_rate
 from hyperascent.trajectory import Surrogate, normal_balance, optimize_ascent
 from hyperascent.trajectory._free_gravity import node_slope
-from hyperascent.trajectory._free_normal import free_fall_normal, normal_equivalent
+from hyperascent.trajectory._free_normal import free_fall_normal, map_normal, normal_equivalent
 from hyperascent.trajectory._optimize_inputs import checked_problem
-from hyperascent.trajectory._optimize_path import constant_dynamic_pressure_path
+from hyperascent.trajectory._optimize_path import (
+    constant_dynamic_pressure_path,
+    speed_and_altitude,
+)
 from hyperascent.trajectory._optimize_turns import TurningProblem
 from hyperascent.trajectory._turn_pricing import Pricing
 from hyperascent.trajectory._turns import ConstantQTurns, chord_matrix
@@ -84,6 +87,17 @@ def test_free_fall_normal_is_a_cosine_plus_a_constant(mach, altitude, angle):
     cosine = (level - tilted) / (1.0 - math.cos(probe))
     expected = float(free_fall_normal(mach, altitude, angle))
     assert cosine * math.cos(angle) + level - cosine == pytest.approx(expected, abs=1e-11)
+
+
+@settings(max_examples=20, deadline=None)
+@given(mach=st.floats(4.5, 12.0), q=st.floats(50e3, 125e3), acceleration=st.floats(0.0, 10.0))
+def test_map_normal_in_closed_form_is_the_equations_of_motion(mach, q, acceleration):
+    """MapTurn's V γ̇_q + A cos γ_q + B against Eq. (12) and the equations of motion."""
+    speed, altitude = speed_and_altitude(q, mach)
+    expected = (speed * flight_path_rate(speed, acceleration, q)
+                + free_fall_normal(mach, altitude, flight_path_angle(speed, acceleration, q)))
+    assert float(map_normal(mach, speed, altitude, acceleration, q)) == pytest.approx(
+        float(expected), abs=1e-10)
 
 
 @settings(max_examples=15, deadline=None)
