@@ -45,6 +45,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hyperascent.atmosphere import us76
+from hyperascent.constants import WGS84_ROTATION_RATE, WGS84_SEMI_MAJOR_AXIS
+from hyperascent.earth import gravitation_ecef
 from hyperascent.errors import ConvergenceError, InputError, require_in_range
 from hyperascent.flight.condition import FlightCondition
 from hyperascent.flight.constant_q import altitude_derivatives
@@ -54,8 +57,6 @@ __all__ = ["MapTurn", "NormalEquivalent", "equivalent_fraction", "free_fall_norm
            "free_fall_parts", "map_normal", "normal_equivalent"]
 
 _NO_FORCE = np.zeros(3)
-#: Second flight-path angle at which n_0 is evaluated to find its parts A and B [rad].
-_PROBE_ANGLE = 0.05
 
 
 class _UnitMass:
@@ -93,17 +94,36 @@ def free_fall_normal(mach, altitude, path_angle) -> np.ndarray:
 
 
 def free_fall_parts(mach, altitude) -> tuple[np.ndarray, np.ndarray]:
-    """Return (A, B) with n_0(γ) = A cos γ + B exactly, from two evaluations [m/s^2].
+    """Return (A, B) with n_0(γ) = A cos γ + B exactly, in closed form [m/s^2].
 
-    For flight due east on the equator gravity and the centrifugal terms of
-    :func:`free_fall_normal` scale with cos γ, and the Coriolis term 2 ω V does not
-    (checked against the equations of motion to 1e-11 m/s^2 at any γ): so n_0 at
-    γ = 0 and at one probe angle give both parts, and every further γ is closed form.
+    For flight due east on the equator at speed V relative to the Earth, the
+    velocity and its normal lie in the equatorial plane, and n_0 = −V γ̇ of
+    :func:`free_fall_normal` is
+
+        A = g(r) − ω² r − V² / r,    B = −2 ω V,    r = a + h,
+
+    g(r) the WGS84 point mass plus J2 (radial on the equator,
+    :func:`hyperascent.earth.gravitation_ecef`), ω the Earth's rotation rate and a
+    its semi-major axis: gravity, the Earth's centrifugal term and the path's own
+    curvature (the transport rate, the prime-vertical radius being a on the
+    equator) scale with cos γ, and the Coriolis term 2 ω × v, normal to the
+    velocity in that plane, does not. Checked against the equations of motion
+    (:func:`free_fall_normal`) to 1e-11 m/s^2 at any γ
+    (tests/unit/trajectory/test_own_turn.py).
+
+    Parameters
+    ----------
+    mach, altitude : array_like
+        M [-] and h [m], broadcast together.
     """
-    level = free_fall_normal(mach, altitude, 0.0)
-    probe = free_fall_normal(mach, altitude, _PROBE_ANGLE)
-    cosine = (level - probe) / (1.0 - np.cos(_PROBE_ANGLE))
-    return cosine, level - cosine
+    mach, altitude = np.broadcast_arrays(np.asarray(mach, dtype=float),
+                                         np.asarray(altitude, dtype=float))
+    speed = mach * us76(altitude).speed_of_sound
+    radius = WGS84_SEMI_MAJOR_AXIS + altitude
+    position = np.stack([radius, np.zeros_like(radius), np.zeros_like(radius)], axis=-1)
+    gravity = -gravitation_ecef(position)[..., 0]
+    rotation = WGS84_ROTATION_RATE
+    return gravity - rotation**2 * radius - speed**2 / radius, -2.0 * rotation * speed
 
 
 def equivalent_fraction(mass_ratio, fuel_fraction, empty_mass: float, capacity: float):

@@ -40,11 +40,11 @@ from hyperascent.trajectory._free_normal import equivalent_fraction
 from hyperascent.trajectory._optimize_path import flight_path_angle
 from hyperascent.trajectory._optimize_problem import FuelProfile, Problem, sweep_fuel
 from hyperascent.trajectory._turn_pricing import Pricing
-from hyperascent.trajectory._turns import ConstantQTurns
+from hyperascent.trajectory._turns import PathTurns
 from hyperascent.trajectory.fuel import node_fuel_history
 from hyperascent.trajectory.schedule import trajectory_on_path
 
-__all__ = ["TurningProblem", "turning_trajectory"]
+__all__ = ["TurningProblem", "forward_sensitivity", "turning_trajectory"]
 
 
 @dataclass
@@ -69,14 +69,12 @@ class TurningProblem:
     empty_mass: float
     fuel_fraction_reach: float = 0.1
     end_accelerations: tuple[float, float] | None = None
-    turns: ConstantQTurns = field(init=False, repr=False)
+    turns: PathTurns = field(init=False, repr=False)
     pricing: Pricing = field(init=False, repr=False)
 
     def __post_init__(self):
-        if self.problem.path.acceleration_factor is not None:
-            raise InputError("dynamic_pressure", "free", "a constant dynamic pressure "
-                             "(the own-turn pricing of the solvers is for constant-q paths)")
-        self.turns = ConstantQTurns(self.problem.path)
+        self.turns = PathTurns.on_path(self.problem.path)
+        self.kappa = self.turns.factor
         self.pricing = Pricing(self.problem.model, self.fuel_fraction_reach, self.empty_mass)
         self._key: bytes | None = None
 
@@ -122,7 +120,8 @@ class TurningProblem:
 
     def _flow(self, a, nu, fraction) -> np.ndarray:
         p = self.path
-        return np.asarray(self.pricing.flow(p.mach, a / nu, self.equivalent_fraction(nu, fraction),
+        return np.asarray(self.pricing.flow(p.mach, self.kappa * a / nu,
+                                            self.equivalent_fraction(nu, fraction),
                                             p.dynamic_pressure), dtype=float)
 
     def fuel_profile(self, acceleration, max_sweeps: int = 100) -> FuelProfile:
@@ -162,8 +161,26 @@ class TurningProblem:
         nu, d_nu = self.ratio(a)
         p = self.path
         f_eq = self.equivalent_fraction(nu, profile.fraction)
-        d_a, d_f = self.pricing.flow_gradient(p.mach, a / nu, f_eq, p.dynamic_pressure)
+        d_a, d_f = self.pricing.flow_gradient(p.mach, self.kappa * a / nu, f_eq,
+                                              p.dynamic_pressure)
         return nu, d_nu, f_eq, d_a, d_f
+
+    def rate_partials(self, acceleration, profile: FuelProfile
+                      ) -> tuple[np.ndarray, np.ndarray]:
+        """(α_ij = ∂r_i/∂a_j at fixed fuel [kg s^3/m^2], γ_i = ∂r_i/∂u_i [s/m]), r = mdot / a.
+
+        As the module docstring's: γ_i = ν_i (∂mdot/∂f')_i / (a_i C).
+        """
+        a = np.asarray(acceleration, dtype=float)
+        nu, d_nu, _f_eq, d_a, d_f = self._partials(a, profile)
+        share = self.empty_mass / self.capacity
+        kappa = self.kappa
+        explicit = (d_f * (profile.fraction + share) - d_a * kappa * a / nu**2)[:, None] * d_nu
+        diagonal = np.diag_indices(a.size)
+        explicit[diagonal] += d_a * kappa / nu
+        alpha = explicit / a[:, None]
+        alpha[diagonal] -= profile.flow / a**2
+        return alpha, nu * d_f / (a * self.capacity)
 
     def sensitivity(self, acceleration, profile: FuelProfile) -> np.ndarray:
         """Differentiate the implicit Eq. (15) exactly (module docstring).
@@ -173,24 +190,8 @@ class TurningProblem:
         numpy.ndarray
             S[i, j] = ∂u_i/∂a_j [kg s^2/m], shape (n, n).
         """
-        a = np.asarray(acceleration, dtype=float)
-        n = a.size
-        nu, d_nu, _f_eq, d_a, d_f = self._partials(a, profile)
-        share = self.empty_mass / self.capacity
-        explicit = (d_f * (profile.fraction + share) - d_a * a / nu**2)[:, None] * d_nu
-        diagonal = np.diag_indices(n)
-        explicit[diagonal] += d_a / nu
-        alpha = explicit / a[:, None]
-        alpha[diagonal] -= profile.flow / a**2
-        gamma = nu * d_f / (a * self.capacity)
-        h = self.problem.steps
-        s, r = np.zeros((n, n)), np.zeros((n, n))
-        r[0] = alpha[0]
-        for i in range(1, n):
-            s[i] = (s[i - 1] + 0.5 * h[i - 1] * (r[i - 1] + alpha[i])) \
-                / (1.0 + 0.5 * h[i - 1] * gamma[i])
-            r[i] = alpha[i] - gamma[i] * s[i]
-        return s
+        alpha, gamma = self.rate_partials(acceleration, profile)
+        return forward_sensitivity(alpha, gamma, self.problem.steps)
 
     def top(self, f_eq) -> np.ndarray:
         """a_max(M, f', q), first order in f past the model's fractions [m/s^2]."""
@@ -198,19 +199,19 @@ class TurningProblem:
         return self.pricing.envelope(p.mach, f_eq, p.dynamic_pressure)
 
     def margin(self, acceleration, profile: FuelProfile) -> np.ndarray:
-        """a_max(M_i, f'_i, q) − a_i / ν_i [m/s^2] (>= 0 within the envelope)."""
+        """a_max(M_i, f'_i, q) − κ_i a_i / ν_i [m/s^2] (>= 0 within the envelope)."""
         a = np.asarray(acceleration, dtype=float)
         nu = self.ratio(a)[0]
-        return self.top(self.equivalent_fraction(nu, profile.fraction)) - a / nu
+        return self.top(self.equivalent_fraction(nu, profile.fraction)) - self.kappa * a / nu
 
     def _equivalent_jacobians(self, a, profile: FuelProfile, sens: np.ndarray):
-        """(∂f'_i/∂a_j [s^2/m], ∂(a_i/ν_i)/∂a_j [-], ∂a_max(f'_i)/∂f' [m/s^2])."""
+        """(∂f'_i/∂a_j [s^2/m], ∂(κ_i a_i/ν_i)/∂a_j [-], ∂a_max(f'_i)/∂f' [m/s^2])."""
         nu, d_nu = self.ratio(a)
         f_eq = self.equivalent_fraction(nu, profile.fraction)
         share = self.empty_mass / self.capacity
         d_f_eq = (profile.fraction + share)[:, None] * d_nu - nu[:, None] * sens / self.capacity
-        d_x = -(a / nu**2)[:, None] * d_nu
-        d_x[np.diag_indices(a.size)] += 1.0 / nu
+        d_x = -(self.kappa * a / nu**2)[:, None] * d_nu
+        d_x[np.diag_indices(a.size)] += self.kappa / nu
         p = self.path
         slope = np.nan_to_num(self.pricing.envelope_slope(p.mach, f_eq, p.dynamic_pressure))
         return d_f_eq, d_x, slope
@@ -228,7 +229,7 @@ class TurningProblem:
         nu = self.ratio(a)[0]
         values = [pricing.high + pricing.reach - f_eq, f_eq - (pricing.low - pricing.reach)]
         if np.isfinite(pricing.a_high):
-            values.append(pricing.a_high + pricing.a_reach - a / nu)
+            values.append(pricing.a_high + pricing.a_reach - self.kappa * a / nu)
         return values
 
     def inequalities(self, acceleration, profile: FuelProfile) -> np.ndarray:
@@ -291,13 +292,13 @@ class TurningProblem:
         if self.end_accelerations is not None:
             start[[0, -1]] = target[[0, -1]] = self.end_accelerations
         a = np.minimum(start, target)
-        n = a.size
+        n, kappa = a.size, self.kappa
 
         def residual(a):
             profile = self.fuel_profile(a)
             nu = self.ratio(a)[0]
             top = self.top(self.equivalent_fraction(nu, profile.fraction))
-            return np.minimum(target - a, nu * top - a), profile, nu, top
+            return np.minimum(target - a, nu * top / kappa - a), profile, nu, top
 
         value, profile, nu, top = residual(a)
         for _ in range(max_iterations):
@@ -310,9 +311,10 @@ class TurningProblem:
             d_f_eq, _d_x, slope = self._equivalent_jacobians(a, profile,
                                                              self.sensitivity(a, profile))
             d_nu = self.ratio(a)[1]
-            jacobian = top[:, None] * d_nu + nu[:, None] * slope[:, None] * d_f_eq
+            jacobian = (top[:, None] * d_nu + nu[:, None] * slope[:, None] * d_f_eq) \
+                / kappa[:, None]
             jacobian[np.diag_indices(n)] -= 1.0
-            on_target = (target - a) <= (nu * top - a)
+            on_target = (target - a) <= (nu * top / kappa - a)
             jacobian[on_target] = 0.0
             jacobian[on_target, np.flatnonzero(on_target)] = -1.0
             try:
@@ -350,7 +352,42 @@ class TurningProblem:
         """Whether the model prices each node's equivalent point within its reach, bool."""
         a = np.asarray(acceleration, dtype=float)
         nu = self.ratio(a)[0]
-        return self.pricing.covered(self.equivalent_fraction(nu, profile.fraction), a / nu)
+        return self.pricing.covered(self.equivalent_fraction(nu, profile.fraction),
+                                    self.kappa * a / nu)
+
+
+def forward_sensitivity(alpha, gamma, steps, step_terms=None) -> np.ndarray:
+    """S = ∂u/∂x of Eq. (15)'s trapezoid u_i = u_i−1 + ½ ΔV_i−1 (r_i−1 + r_i), exactly.
+
+    S_i (1 + ½ ΔV_i−1 γ_i) = S_i−1 + ½ ΔV_i−1 (R_i−1 + α_i) + T_i,  R_i = α_i − γ_i S_i.
+
+    Parameters
+    ----------
+    alpha : numpy.ndarray
+        ∂r_i/∂x_j at fixed fuel, shape (n, m) [kg s/m per unit of x_j], r = mdot / a.
+    gamma : numpy.ndarray
+        ∂r_i/∂u_i, shape (n,) [s/m] (r depends on the fuel through f = f_0 − u / C).
+    steps : numpy.ndarray
+        ΔV_i−1 = V_i − V_i−1, shape (n − 1,) [m/s].
+    step_terms : numpy.ndarray, optional
+        T_i = ½ (r_i−1 + r_i) ∂ΔV_i−1/∂x, shape (n, m) (row 0 unused): the nodes'
+        speeds moving with x (free altitude).
+
+    Returns
+    -------
+    numpy.ndarray
+        S[i, j] = ∂u_i/∂x_j, shape (n, m).
+    """
+    n, m = alpha.shape
+    s, r = np.zeros((n, m)), np.zeros((n, m))
+    r[0] = alpha[0]
+    for i in range(1, n):
+        rhs = s[i - 1] + 0.5 * steps[i - 1] * (r[i - 1] + alpha[i])
+        if step_terms is not None:
+            rhs = rhs + step_terms[i]
+        s[i] = rhs / (1.0 + 0.5 * steps[i - 1] * gamma[i])
+        r[i] = alpha[i] - gamma[i] * s[i]
+    return s
 
 
 def turning_trajectory(turning: TurningProblem, acceleration, *, method: str, converged: bool,
@@ -373,24 +410,31 @@ def turning_trajectory(turning: TurningProblem, acceleration, *, method: str, co
     -------
     Trajectory
         With ``own_turn`` True: ``fuel_mass_flow`` at the equivalent points, the fuel on
-        board and burnt of the vehicle itself, ``max_acceleration`` ν a_max(M, f', q).
+        board and burnt of the vehicle itself, ``max_acceleration`` ν a_max(M, f', q) / κ;
+        on a free path ``flight_path_angle`` is the priced γ, sin γ = a k
+        (:class:`~hyperascent.trajectory._turns.PathTurns`), not the second-order
+        slope of :func:`~hyperascent.trajectory.schedule.build_trajectory`.
     """
     path = turning.path
     a = np.asarray(acceleration, dtype=float)
-    nu = turning.ratio(a)[0]
+    nu, kappa = turning.ratio(a)[0], turning.kappa
     history = node_fuel_history(
         path.speed, a, lambda i, fraction: turning.pricing.flow(
-            path.mach[i], a[i] / nu[i], turning.equivalent_fraction(nu[i], fraction),
+            path.mach[i], kappa[i] * a[i] / nu[i], turning.equivalent_fraction(nu[i], fraction),
             path.dynamic_pressure[i]),
         fuel_fraction_start=turning.fuel_fraction_start, tank_mass=turning.capacity,
         tolerance=turning.problem.tolerance)
     f_eq = turning.equivalent_fraction(nu, history.fuel_fraction)
-    covered = turning.pricing.covered(f_eq, a / nu)
+    covered = turning.pricing.covered(f_eq, kappa * a / nu)
     message = f"{message}; own turns: ν {nu.min():.4f}–{nu.max():.4f}"
     if not covered.all():
         converged = False
         message += (f"; {int(np.count_nonzero(~covered))} nodes priced past the map's reach "
                     f"(f' up to {f_eq.max():.3g})")
-    return trajectory_on_path(path, a, history, nu * turning.top(f_eq),
-                              flight_path_angle(path, a), method=method, converged=converged,
-                              message=message, own_turn=True)
+    # a free path reports the γ it was priced with (sin γ = a k of PathTurns), so that
+    # normal_balance prices the same turns; at constant q that is Eq. (11)
+    angle = flight_path_angle(path, a) if path.acceleration_factor is None \
+        else turning.turns.angle(a)
+    return trajectory_on_path(path, a, history, nu * turning.top(f_eq) / kappa, angle,
+                              method=method, converged=converged, message=message,
+                              own_turn=True)

@@ -38,10 +38,11 @@ from __future__ import annotations
 import numpy as np
 
 from hyperascent.errors import ConvergenceError, InputError
+from hyperascent.trajectory._free_gravity import gravity, level_slope, node_slope
 from hyperascent.trajectory._free_normal import MapTurn
 from hyperascent.trajectory._optimize_path import Path
 
-__all__ = ["ConstantQTurns", "chord_matrix"]
+__all__ = ["ConstantQTurns", "PathTurns", "chord_matrix", "free_path_slope", "tangential_factor"]
 
 def chord_matrix(speed) -> np.ndarray:
     """D with (D y)_i = (y_i+1 − y_i−1) / (V_i+1 − V_i−1), one-sided chords at the ends [s/m].
@@ -68,32 +69,76 @@ def chord_matrix(speed) -> np.ndarray:
     return matrix
 
 
-class ConstantQTurns:
-    """ν(a) and ∂ν/∂a of schedules on one constant-q path (module docstring).
+class PathTurns:
+    """ν(a) and ∂ν/∂a of schedules on fixed nodes (module docstring).
+
+    Node i flies sin γ_i = a_i k_i with the path's slope k_i and is priced at the
+    map's trim at a'_i = κ_i a_i / ν_i on its own constant-q climb (``climb``):
+    ν_i Q_i(κ_i a_i / ν_i) = P_i(a), and by the implicit-function theorem
+
+        ∂ν_i/∂a_j = (∂P_i/∂a_j − δ_ij κ_i Q_i'(x)) / (Q_i(x) − x Q_i'(x)),   x = κ_i a_i / ν_i.
+
+    At constant q, k is the climb's own and κ = 1 (:meth:`on_path`).
 
     Parameters
     ----------
-    path : Path
-        The nodes (constant q).
+    climb : MapTurn
+        Each node's constant-q climb at its own q (the map's trims there).
+    path_slope : array_like
+        k_i = (dh/dV)_i / V_i of the path [s^2/m].
+    factor : array_like or float
+        κ_i, the tangential factor (:mod:`~hyperascent.trajectory._free_gravity`) [-].
     tolerance : float
         Convergence of ν's fixed point [-].
     max_sweeps : int
         Sweeps of the fixed point before it is refused.
     """
 
-    def __init__(self, path: Path, tolerance: float = 1e-13, max_sweeps: int = 60):
-        self.climb = MapTurn.at(path.mach, path.speed, path.altitude, path.dynamic_pressure)
-        self.speed, self.slope = self.climb.speed, self.climb.slope
+    def __init__(self, climb: MapTurn, path_slope, factor=1.0, tolerance: float = 1e-13,
+                 max_sweeps: int = 60):
+        self.climb = climb
+        self.speed = climb.speed
+        self.slope = np.asarray(path_slope, dtype=float)
+        self.factor = np.broadcast_to(np.asarray(factor, dtype=float), self.speed.shape)
         self.chord = chord_matrix(self.speed)
         self.tolerance, self.max_sweeps = tolerance, max_sweeps
+
+    @classmethod
+    def on_path(cls, path: Path, **options) -> PathTurns:
+        """Return the turns of a :class:`Path`'s nodes.
+
+        At constant q (no ``acceleration_factor``) the path's slope is the climb's,
+        k = (dh/dV)_q / V. On a free-altitude path it is that plus the difference of
+        the chords s − s_q (:func:`~._free_gravity.node_slope` of the nodes less
+        :func:`~._free_gravity.level_slope`, the stencil of κ): so a free path that
+        holds q flies exactly the constant-q path's γ, and the discretisation error is
+        that of the difference, not of the chord alone; κ is :func:`tangential_factor`'s.
+        """
+        climb = MapTurn.at(path.mach, path.speed, path.altitude, path.dynamic_pressure)
+        if path.acceleration_factor is None:
+            return cls(climb, climb.slope, 1.0, **options)
+        level = level_slope(path.mach, path.dynamic_pressure, path.speed, path.altitude)
+        slope = free_path_slope(path.speed, path.altitude, level, climb.slope)
+        return cls(climb, slope, tangential_factor(path.altitude, slope, climb.slope),
+                   **options)
 
     def free_fall(self, angle) -> np.ndarray:
         """n_0 = A cos γ + B at the nodes [m/s^2]."""
         return self.climb.free_fall(angle)
 
     def angle(self, acceleration) -> np.ndarray:
-        """γ_q(a) = arcsin(a k) at the nodes [rad], Eq. (10)."""
-        return self.climb.angle(acceleration)
+        """γ_i = arcsin(a_i k_i) at the nodes [rad], Eq. (10).
+
+        Raises
+        ------
+        InputError
+            If |a k| >= 1 somewhere.
+        """
+        sine = np.asarray(acceleration, dtype=float) * self.slope
+        if np.any(np.abs(sine) >= 1.0):
+            raise InputError("acceleration", float(np.max(np.abs(acceleration))),
+                             "|a (dh/dV) / V| < 1 (sin γ of Eq. 10)")
+        return np.arcsin(sine)
 
     def path_normal(self, acceleration) -> tuple[np.ndarray, np.ndarray]:
         """(P = V γ̇ + n_0(γ) [m/s^2], ∂P_i/∂a_j [-]) of the schedule ``acceleration`` [m/s^2]."""
@@ -108,6 +153,34 @@ class ConstantQTurns:
                                                      * gamma_slope)
         return normal, jacobian
 
+    def mass_ratio(self, acceleration, path_value=None) -> np.ndarray:
+        """ν [-] of a schedule [m/s^2] (``path_value``: its P, if known).
+
+        Raises
+        ------
+        InputError
+            If the schedule needs negative lift somewhere (P <= 0).
+        ConvergenceError
+            If ν's fixed point does not settle.
+        """
+        a = np.asarray(acceleration, dtype=float)
+        if path_value is None:
+            path_value = self.path_normal(a)[0]
+        if np.any(path_value <= 0.0):
+            raise InputError("acceleration", float(a[np.argmin(path_value)]),
+                             "a schedule whose turns leave the lift positive "
+                             "(V dγ/dt + n_0 > 0 m/s^2 at every node)")
+        tangential = self.factor * a
+        nu = np.ones_like(a)
+        for _ in range(self.max_sweeps):
+            new = path_value / self.climb.normal(tangential / nu)[0]
+            settled = bool(np.all(np.abs(new - nu) <= self.tolerance))
+            nu = new
+            if settled:
+                return nu
+        raise ConvergenceError(f"the mass ratio ν did not settle to {self.tolerance:g} "
+                               f"in {self.max_sweeps} sweeps")
+
     def ratio(self, acceleration) -> tuple[np.ndarray, np.ndarray]:
         """Return (ν [-], ∂ν_i/∂a_j [s^2/m]) of a schedule ``acceleration`` [m/s^2].
 
@@ -120,22 +193,67 @@ class ConstantQTurns:
         """
         a = np.asarray(acceleration, dtype=float)
         path_value, path_jacobian = self.path_normal(a)
-        if np.any(path_value <= 0.0):
-            raise InputError("acceleration", float(a[np.argmin(path_value)]),
-                             "a schedule whose turns leave the lift positive "
-                             "(V dγ/dt + n_0 > 0 m/s^2 at every node)")
-        nu = np.ones_like(a)
-        for _ in range(self.max_sweeps):
-            new = path_value / self.climb.normal(a / nu)[0]
-            settled = bool(np.all(np.abs(new - nu) <= self.tolerance))
-            nu = new
-            if settled:
-                break
-        else:
-            raise ConvergenceError(f"the mass ratio ν did not settle to {self.tolerance:g} "
-                                   f"in {self.max_sweeps} sweeps")
-        x = a / nu
+        nu = self.mass_ratio(a, path_value)
+        x = self.factor * a / nu
         value, derivative = self.climb.normal(x)
         jacobian = path_jacobian.copy()
-        jacobian[np.diag_indices_from(jacobian)] -= derivative
+        jacobian[np.diag_indices_from(jacobian)] -= self.factor * derivative
         return nu, jacobian / (value - x * derivative)[:, None]
+
+
+class ConstantQTurns(PathTurns):
+    """:class:`PathTurns` of a constant-q :class:`Path` (k the climb's own, κ = 1)."""
+
+    def __init__(self, path: Path, tolerance: float = 1e-13, max_sweeps: int = 60):
+        climb = MapTurn.at(path.mach, path.speed, path.altitude, path.dynamic_pressure)
+        super().__init__(climb, climb.slope, 1.0, tolerance, max_sweeps)
+
+
+def free_path_slope(speed, altitude, level, climb_slope) -> np.ndarray:
+    """k_i = (dh/dV)_q,i / V_i + (s_i − s_q,i) / V_i of a free path's nodes [s^2/m].
+
+    Parameters
+    ----------
+    speed, altitude : numpy.ndarray
+        The nodes' V [m/s] and h [m], shape (n,), n >= 2.
+    level : numpy.ndarray
+        s_q, the chord of node i's own constant-q path through its neighbours'
+        Mach numbers [s] (:func:`~._free_gravity.level_slope`).
+    climb_slope : numpy.ndarray
+        (dh/dV)_q / V of each node's constant-q climb [s^2/m] (``MapTurn.slope``).
+
+    Returns
+    -------
+    numpy.ndarray
+        With s the nodes' own chord (:func:`~._free_gravity.node_slope`).
+    """
+    last = speed.size - 1
+    before = np.concatenate([[0], np.arange(last)])
+    after = np.concatenate([np.arange(1, last + 1), [last]])
+    chord = node_slope(speed, altitude, speed[before], altitude[before], speed[after],
+                       altitude[after])
+    return climb_slope + (chord - level) / speed
+
+
+def tangential_factor(altitude, path_slope, climb_slope) -> np.ndarray:
+    """κ = (1 + g k) / (1 + g k_q): a' (1 + g k_q) ν = a (1 + g k) per unit mass [-].
+
+    The map point at a' on its climb (sin γ_q = a' k_q) has the tangential force per
+    unit of its mass a' + g sin γ_q = a' (1 + g k_q); the node's is a (1 + g k)
+    (sin γ = a k), so equal forces at the mass ratio ν give a' = κ a / ν. g is the
+    US 1976 gravity at the node (:func:`~._free_gravity.gravity`). With k from
+    :func:`free_path_slope` this is 1 + g (s − s_q) / (V (1 + g k_q)), the chord
+    difference of :func:`~._free_gravity.gravity_factor` over the analytic rather than
+    the chord level slope: the same to second order in the node spacing, and exactly the
+    force balance of the γ the node is priced with (so ``normal_balance`` of the
+    trajectory is the solver's fuel).
+
+    Parameters
+    ----------
+    altitude : array_like
+        h [m].
+    path_slope, climb_slope : array_like
+        k and k_q [s^2/m].
+    """
+    g = gravity(np.asarray(altitude, dtype=float))
+    return (1.0 + g * np.asarray(path_slope)) / (1.0 + g * np.asarray(climb_slope))

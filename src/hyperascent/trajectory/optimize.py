@@ -40,6 +40,7 @@ from hyperascent.trajectory._free_gravity import turn_excess
 from hyperascent.trajectory._optimize_direct import direct_schedule, start_schedules
 from hyperascent.trajectory._optimize_free import finish_free_start, free_problem, free_schedule
 from hyperascent.trajectory._optimize_free_ipopt import free_ipopt_schedule
+from hyperascent.trajectory._optimize_free_turns import end_slopes, free_turning_schedule
 from hyperascent.trajectory._optimize_inputs import checked_count, checked_free, checked_problem
 from hyperascent.trajectory._optimize_ipopt import ipopt_schedule
 from hyperascent.trajectory._optimize_problem import Problem
@@ -147,7 +148,10 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
         :func:`~hyperascent.trajectory.normal_balance.normal_balance`; ν depends on
         a_i−1, a_i, a_i+1, with exact gradients), and the envelope there. For
         ``"direct"`` (SLSQP), ``"max_acceleration"`` and ``"constant"`` at constant
-        q; the model needs its ``empty_mass`` (:attr:`Surrogate.empty_mass`).
+        q, and ``"direct"`` (SLSQP, with ``climb_gravity``) with free altitude
+        (:mod:`~hyperascent.trajectory._optimize_free_turns`: ν also depends on
+        q_i−2..q_i+2, and both ends' flight-path angles are held at the map-turn
+        optimum's); the model needs its ``empty_mass`` (:attr:`Surrogate.empty_mass`).
 
     Returns
     -------
@@ -221,6 +225,9 @@ def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fractio
         if not isinstance(climb_gravity, bool | np.bool_):
             raise InputError("climb_gravity", climb_gravity, "True or False")
         problem = replace(problem, climb_gravity=bool(climb_gravity))
+        if own_turn:
+            return _free_own_turn_ascent(problem, float(model.empty_mass), q_low, q_high,
+                                         angle, count, seed)
         if method == "dynamic_programming":
             pressures = checked_count("dynamic_pressure_levels", dynamic_pressure_levels, 2)
             a, q, message = free_dynamic_programming_schedule(problem, q_low, q_high, angle,
@@ -278,9 +285,9 @@ def _check_own_turn(model, method: str, solver: str, free: bool) -> None:
                          + ", ".join(repr(m) for m in OWN_TURN_METHODS))
     if solver != "slsqp":
         raise InputError("own_turn", True, "False unless solver = 'slsqp'")
-    if free:
-        raise InputError("own_turn", True, "False with dynamic_pressure = 'free' (a free "
-                         "path's turns are priced by normal_balance afterwards)")
+    if free and method != "direct":
+        raise InputError("own_turn", True, "False with dynamic_pressure = 'free' unless "
+                         "method = 'direct'")
     empty = getattr(model, "empty_mass", None)
     if empty is None or not np.isfinite(empty) or empty <= 0.0:
         raise InputError("own_turn", True, "False for a model without an empty mass "
@@ -336,6 +343,49 @@ def _own_turn_ascent(problem: Problem, empty_mass: float, method: str, accelerat
                               message=f"{message}; ends held at a = {ends[0]:.4g}, "
                                       f"{ends[1]:.4g} m/s^2 (the map-turn optimum's, or the "
                                       f"own-turn envelope's where lower)")
+
+
+def _free_own_turn_ascent(base: Problem, empty_mass: float, q_low, q_high, angle: float,
+                          count: int, seed: int) -> Trajectory:
+    """Return the free-altitude direct optimum with every node priced on its own turn.
+
+    The map-turn free optimum (:func:`_free_ascent`), put on its own-turn envelope at
+    its q (:meth:`TurningProblem.project`, which lowers a only where it lies above), is
+    the first start and fixes the ends: sin γ_1 may not exceed its, sin γ_n may not fall
+    below its (:mod:`~hyperascent.trajectory._optimize_free_turns`; at constant q this
+    is holding a_1 and a_n at the map-turn optimum's or the own-turn envelope's where
+    lower). The other starts are the own-turn envelopes at constant q = q_high, q_low
+    and their mean (clipped to the ends' bounds).
+    """
+    if not base.climb_gravity:
+        raise InputError("climb_gravity", False, "True with own_turn and free altitude (the "
+                         "normal balance prices the path's own γ, and its gravity with it)")
+    mapped = _free_ascent(base, q_low, q_high, angle, count, seed)
+    q_map = np.asarray(mapped.dynamic_pressure, dtype=float)
+    map_turning = TurningProblem(free_problem(base, q_map), empty_mass)
+    a_map = map_turning.project(np.asarray(mapped.acceleration, dtype=float))
+    end_sines = tuple(float(v) for v in a_map[[0, -1]] * end_slopes(map_turning.turns))
+    starts = [(a_map, q_map)]
+    for level in (q_high[1], q_low[1], 0.5 * (q_low[1] + q_high[1]))[:count - 1]:
+        q = np.clip(np.full(q_map.size, level), q_low, q_high)
+        try:
+            problem = free_problem(base, q)
+            turning = TurningProblem(problem, empty_mass)
+            starts.append((turning.project(max_acceleration_schedule(problem), np.inf), q))
+        except (InputError, ConvergenceError):
+            # a profile whose fixed ends dive too steeply to trim, or that the own turns
+            # cannot fly: not a start
+            continue
+    a, q, converged, message = free_turning_schedule(base, empty_mass, q_low, q_high, angle,
+                                                     end_sines, starts)
+    turning = TurningProblem(free_problem(base, q), empty_mass,
+                             end_accelerations=(float(a[0]), float(a[-1])))
+    return turning_trajectory(
+        turning, a, method="direct", converged=converged,
+        message=f"{message}; end angles bounded by the map-turn optimum's on its own-turn "
+                f"envelope (γ_1 <= {np.degrees(np.arcsin(end_sines[0])):.3f}°, γ_n >= "
+                f"{np.degrees(np.arcsin(end_sines[1])):.3f}°; the map-turn optimum burns "
+                f"{mapped.fuel_used:.6g} kg on the map's turn)")
 
 
 def _free_ascent(base: Problem, q_low, q_high, angle: float, count: int, seed: int,

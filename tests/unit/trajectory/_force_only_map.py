@@ -23,6 +23,16 @@ from hyperascent.trajectory.fuel import node_fuel_history
 
 EMPTY, CAPACITY = 19300.0, 23800.0  # MAX-1A's masses [kg] (Table 1)
 
+# an interior optimum: mdot = c0 + c_t F_t + c_q F_t² / m_ref + c_n F_n (forces only, as a
+# trim is), so a* ~ sqrt((c0 + c_n m n_0) m_ref / (c_q m² (1 + g k)²)) ~ 2.5 m/s²
+C0, C_T, C_Q, C_N = 0.5, 1.0e-5, 1.6e-5, 1.0e-5  # [kg/s], [kg/(s N)], [kg²/(s N²)], [kg/(s N)]
+MASS_REFERENCE = 31200.0  # [kg]
+
+
+def interior_flow(force_t, force_n, _mass):
+    """mdot [kg/s] of forces F_t, F_n [N] whose optimum a lies inside the map (~2.5 m/s²)."""
+    return C0 + C_T * force_t + C_Q * force_t**2 / MASS_REFERENCE + C_N * force_n
+
 
 def force_only_map(flow, mach, accelerations, fractions, q_lines, empty_mass=None):
     """Surrogate of the map of ``flow(force_t [N], force_n [N], mass [kg]) -> kg/s``."""

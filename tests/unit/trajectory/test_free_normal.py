@@ -20,7 +20,12 @@ from hyperascent.constants import WGS84_ROTATION_RATE
 from hyperascent.earth import gravity_ned
 from hyperascent.errors import InputError
 from hyperascent.flight.constant_q import flight_path_angle, flight_path_rate
-from hyperascent.trajectory._free_normal import free_fall_normal, map_normal, normal_equivalent
+from hyperascent.trajectory._free_normal import (
+    free_fall_normal,
+    free_fall_parts,
+    map_normal,
+    normal_equivalent,
+)
 
 EMPTY, CAPACITY = 19300.0, 23800.0  # MAX-1A/B, paper Table 1 [kg]
 EQUATOR_RADIUS = 6378137.0  # WGS84 a [m]
@@ -53,6 +58,18 @@ def test_free_fall_normal_scales_with_cos_gamma(mach, altitude, angle):
     level = float(free_fall_normal(mach, altitude, 0.0))
     assert float(free_fall_normal(mach, altitude, angle)) == pytest.approx(
         level * np.cos(angle), abs=1e-3)
+
+
+@settings(max_examples=30, deadline=None)
+@given(mach=st.floats(3.0, 12.0), altitude=st.floats(15e3, 45e3),
+       angle=st.floats(-np.radians(10.0), np.radians(10.0)))
+def test_free_fall_parts_closed_form_is_the_equations_of_motion(mach, altitude, angle):
+    """A cos γ + B in closed form (B = −2 Ω V) equals the EOM's n_0 to 1e-10 m/s² at any γ."""
+    cosine, constant = free_fall_parts(mach, altitude)
+    speed = mach * float(us76(altitude).speed_of_sound)
+    assert float(constant) == pytest.approx(-2.0 * WGS84_ROTATION_RATE * speed, rel=1e-14)
+    assert float(cosine * np.cos(angle) + constant) == pytest.approx(
+        float(free_fall_normal(mach, altitude, angle)), abs=1e-10)
 
 
 @settings(max_examples=30, deadline=None)

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from _force_only_map import chord_rate, force_only_map, path_fuel
+from _force_only_map import chord_rate, force_only_map, interior_flow, path_fuel
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import minimize
@@ -38,15 +38,8 @@ from hyperascent.trajectory.schedule import build_trajectory
 DATA = Path(__file__).resolve().parents[3] / "examples" / "data"
 EMPTY, CAPACITY = 19300.0, 23800.0
 
-# an interior optimum: mdot = c0 + c_t F_t + c_q F_t² / m_ref + c_n F_n (forces only, as a
-# trim is), so a* ~ sqrt((c0 + c_n m n_0) m_ref / (c_q m² (1 + g k)²)) ~ 2.5 m/s²
-C0, C_T, C_Q, C_N = 0.5, 1.0e-5, 1.6e-5, 1.0e-5
-MASS_REFERENCE = 31200.0  # [kg]
 MACH = np.linspace(7.0, 9.0, 9)
-
-
-def _flow(force_t, force_n, _mass):
-    return C0 + C_T * force_t + C_Q * force_t**2 / MASS_REFERENCE + C_N * force_n
+_flow = interior_flow
 
 
 @pytest.fixture(scope="module")
@@ -256,7 +249,7 @@ def test_own_turn_constant_is_lowered_to_the_own_turn_envelope_only(max1b):
     ({"method": "sequential"}, "method is one of"),
     ({"method": "dynamic_programming"}, "method is one of"),
     ({"solver": "ipopt"}, "solver"),
-    ({"dynamic_pressure": "free"}, "free"),
+    ({"dynamic_pressure": "free", "method": "max_acceleration"}, "free"),
     ({"own_turn": "yes"}, "True or False"),
 ])
 def test_own_turn_is_refused_where_it_is_not_built(max1b, keyword, match):
