@@ -97,9 +97,9 @@ def _checked(args) -> dict:
             raise OptimizeCommandError(f"{option} {value:g}: only with --q-kpa free")
         if value is not None and not (math.isfinite(value) and value > 0.0):
             raise OptimizeCommandError(f"{option} {value:g}: a dynamic pressure > 0 kPa")
-    if args.own_turn and q == "free":
-        raise OptimizeCommandError("--own-turn: only at a constant --q-kpa (a free path's turns "
-                                   "are priced afterwards, in the 'with turns' column)")
+    if args.own_turn and q == "free" and args.no_climb_gravity:
+        raise OptimizeCommandError("--own-turn with --no-climb-gravity: the own-turn free path "
+                                   "prices its own flight-path angle, and its gravity with it")
     if args.own_turn and args.solver != "slsqp":
         raise OptimizeCommandError(f"--own-turn with --solver {args.solver}: the own-turn "
                                    "direct method runs on slsqp")
@@ -192,7 +192,8 @@ def _free_altitude_runs(surrogate, mach_start, mach_end, args, bounds):
     best, runs, message = run_free_altitude(surrogate, mach=(mach_start, mach_end),
                                             fuel_fraction_start=args.fuel, nodes=args.nodes,
                                             bounds=bounds, solver=args.solver,
-                                            starts=args.starts, **ends)
+                                            starts=args.starts, own_turn=args.own_turn,
+                                            **ends)
     if best is None and not runs:
         raise OptimizeCommandError(f"--q-bounds {bounds[0] / 1e3:g}:{bounds[1] / 1e3:g}: "
                                    f"{message}")
@@ -205,6 +206,7 @@ def _free_altitude_runs(surrogate, mach_start, mach_end, args, bounds):
                     (("start", ends["dynamic_pressure_start"]),
                      ("end", ends["dynamic_pressure_end"])) if value is not None)
     fixed += "" if ends["climb_gravity"] else ", without climb gravity"
+    fixed += " (own turn)" if args.own_turn else ""
     row = _row(f"{_FREE_ROW} {low / 1e3:g}-{high / 1e3:g} kPa{fixed}", best, surrogate)
     row["dynamic_pressure_kpa"] = [float(v) / 1e3 for v in best.dynamic_pressure]
     rows.append(row)
@@ -435,7 +437,9 @@ def add_optimize_parser(subparsers, parser_class=None) -> argparse.ArgumentParse
                              "their own turns inside the solver (the normal balance; the "
                              "direct method's end accelerations held at the map-turn "
                              "optimum's), --convergence too; the other methods keep the "
-                             "map's turn")
+                             "map's turn. With --q-kpa free: the free path and the "
+                             "constant-q rows beside it, its end angles bounded by the "
+                             "map-turn free optimum's")
     parser.add_argument("--convergence", metavar="N1,N2,...",
                         help="also optimise the first method at these node counts and print "
                         "the change, the observed order and Richardson's error estimate "

@@ -28,7 +28,8 @@ FREE_BOUNDS = (50e3, 100e3)
 def run_free_altitude(surrogate, *, mach, fuel_fraction_start: float, nodes: int,
                       bounds=FREE_BOUNDS, dynamic_pressure_start: float | None = None,
                       dynamic_pressure_end: float | None = None, constant: bool = True,
-                      solver: str = "slsqp", starts: int = 8, climb_gravity: bool = True):
+                      solver: str = "slsqp", starts: int = 8, climb_gravity: bool = True,
+                      own_turn: bool = False):
     """Return (free path or None, constant-q direct runs, message) of a study.
 
     Parameters
@@ -55,6 +56,9 @@ def run_free_altitude(surrogate, *, mach, fuel_fraction_start: float, nodes: int
     climb_gravity : bool
         The free path's model at the acceleration of its own γ
         (:func:`~hyperascent.trajectory.optimize.optimize_ascent`).
+    own_turn : bool
+        Price every run, constant q and free, on its own turns (``own_turn`` of
+        :func:`~hyperascent.trajectory.optimize.optimize_ascent`; the labels say so).
 
     Returns
     -------
@@ -80,14 +84,15 @@ def run_free_altitude(surrogate, *, mach, fuel_fraction_start: float, nodes: int
     start, end = float(mach[0]), float(mach[1])
     runs = []
     for q in levels[(levels >= low) & (levels <= high)] if constant else ():
-        common = {"label": f"direct at q = {q / 1e3:g} kPa", "method": "direct",
+        common = {"label": f"direct at q = {q / 1e3:g} kPa" + (" (own turn)" if own_turn
+                                                               else ""), "method": "direct",
                   "dynamic_pressure": float(q), "mach_start": start, "mach_end": end,
                   "fuel_fraction_start": float(fuel_fraction_start)}
         try:
             runs.append(MethodRun(**common, trajectory=optimize_ascent(
                 surrogate, start, end, float(q), fuel_fraction_start=fuel_fraction_start,
                 method="direct", nodes=nodes, spacing="mach", solver=solver,
-                starts=starts)))
+                starts=starts, own_turn=own_turn)))
         except HyperAscentError as error:
             runs.append(MethodRun(**common, error=str(error)))
     try:
@@ -96,7 +101,8 @@ def run_free_altitude(surrogate, *, mach, fuel_fraction_start: float, nodes: int
                                      nodes=nodes, dynamic_pressure_bounds=(low, high),
                                      dynamic_pressure_start=dynamic_pressure_start,
                                      dynamic_pressure_end=dynamic_pressure_end, solver=solver,
-                                     starts=starts, climb_gravity=climb_gravity)
+                                     starts=starts, climb_gravity=climb_gravity,
+                                     own_turn=own_turn)
     except HyperAscentError as error:
         return None, runs, f"The free-altitude optimiser could not fly this ascent: {error}"
     return trajectory, runs, ""

@@ -19,19 +19,22 @@ column moving one node's q (the neighbours' data cached once per iterate). The
 fuel gradient is then exact to those differences (:func:`forward_sensitivity`
 with the speeds' terms of the free recursion).
 
-Constraints, besides those of ``free_schedule`` (q bounds, |γ| on every
-segment, increasing speeds): the equivalent point within the envelope,
-κ a / ν <= a_max(M, f', q); within the model's reach (f' within the reach of
-its fractions, a' within ``ACCELERATION_REACH`` of its axis), as
-:meth:`TurningProblem.inequalities`; and the flight-path angles at both ends
-bounded by given ones (the map-turn optimum's on its own-turn envelope):
-sin γ_1 = a_1 k_1 no larger, sin γ_n = a_n k_n no smaller. With free ends the
-optimum pushes over into its last node and out of its first (γ_1 up, γ_n down),
-a first-order saving of lift that a continuing flight pays back, as at constant
-q (:func:`~hyperascent.trajectory.optimize.optimize_ascent`, ``own_turn``): the
-nodes' turn terms sum to ∫ w dγ by the chord stencil, so the ends' γ carry the
-whole net turn. The bounds are one-sided in the direction that closes it; SLSQP
-met the equalities less reliably (line searches that stalled at the start).
+Constraints, besides those of ``free_schedule`` (q bounds, |γ| on every segment,
+increasing speeds): the equivalent point within the envelope, κ a / ν <= a_max(M,
+f', q); within the model's reach (f' within the reach of its top fraction and not
+below its lowest, a' within its acceleration axis or ``ACCELERATION_REACH`` above
+it), as :meth:`TurningProblem.inequalities`; and the flight-path angles at both ends
+bounded by given ones (the map-turn optimum's on its own-turn envelope): sin γ_1 =
+a_1 k_1 no larger, sin γ_n = a_n k_n no smaller. With free ends the optimum pushes
+over into its last node and out of its first (γ_1 up, γ_n down), a first-order
+saving of lift that a continuing flight pays back, as at constant q
+(:func:`~hyperascent.trajectory.optimize.optimize_ascent`, ``own_turn``): the nodes'
+turn terms sum to ∫ w dγ (:func:`~._turns.turn_stencil`), so the ends' γ carry the whole net
+turn. The bounds are one-sided in the direction that closes it; SLSQP met the
+equalities less reliably (line searches that stalled at the start). Bounding only
+the end nodes' turns (ν_1, ν_n >= 1, no push-over at either end) does not close it:
+the optimiser spread the push-over over the last ten nodes (MAX-1B, ends at
+100 kPa: γ from 2.2° down to 0.6°, 1889.5 kg, below the map-turn optimum).
 """
 
 from __future__ import annotations
@@ -93,7 +96,7 @@ class _Nodes:
         """Return the nodes' :class:`PathTurns` (as :meth:`PathTurns.on_path`)."""
         slope = free_path_slope(self.speed, self.altitude, self.level, self.climb.slope)
         return PathTurns(self.climb, slope, tangential_factor(self.altitude, slope,
-                                                              self.climb.slope))
+                                                              self.climb.slope), self.altitude)
 
 
 def end_slopes(turns: PathTurns) -> np.ndarray:
@@ -243,8 +246,7 @@ def free_turning_schedule(base: Problem, empty_mass: float, q_low, q_high, max_a
             return refused(counts["rows"])
         p = it.turning.path
         rows = [it.margin, pricing.high + pricing.reach - it.f_eq,
-                it.f_eq - (pricing.low - pricing.reach),
-                it.a_eq - (pricing.a_low - pricing.a_reach),
+                it.f_eq - pricing.low, it.a_eq - pricing.a_low,
                 *climb_rows(p.speed, p.altitude, it.a, sine),
                 np.diff(p.speed) - 1e-6 * (p.speed[-1] - p.speed[0])]
         if np.isfinite(pricing.a_high):

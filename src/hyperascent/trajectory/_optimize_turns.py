@@ -227,7 +227,7 @@ class TurningProblem:
         """Rows of the coverage constraints: (values, which of f' low/high and a' high)."""
         pricing = self.pricing
         nu = self.ratio(a)[0]
-        values = [pricing.high + pricing.reach - f_eq, f_eq - (pricing.low - pricing.reach)]
+        values = [pricing.high + pricing.reach - f_eq, f_eq - pricing.low]
         if np.isfinite(pricing.a_high):
             values.append(pricing.a_high + pricing.a_reach - self.kappa * a / nu)
         return values
@@ -235,12 +235,17 @@ class TurningProblem:
     def inequalities(self, acceleration, profile: FuelProfile) -> np.ndarray:
         """Return the direct solver's constraints g(a) >= 0 [m/s^2 and -].
 
-        The :meth:`margin`, and the equivalent points within the model's reach (the
-        nodes ``normal_balance`` covers): f' within ``fuel_fraction_reach`` of the
-        model's fractions and a' within ``ACCELERATION_REACH`` above its acceleration
-        axis. Past them the first-order extension is not a model of the vehicle, and
-        an optimiser would find what it gets wrong (a pull-up into the last node
-        priced at f' = 0.71 on MAX-1B's map at 90 kPa, 0.17 kg below its envelope).
+        The :meth:`margin`, and the equivalent points within the model's reach: f' no
+        more than ``fuel_fraction_reach`` above the model's top fraction and not below
+        its lowest, a' within ``ACCELERATION_REACH`` above its acceleration axis. Past
+        them the first-order extension is not a model of the vehicle, and an optimiser
+        would find what it gets wrong (a pull-up into the last node priced at f' = 0.71
+        on MAX-1B's map at 90 kPa, 0.17 kg below its envelope). The reach above the top
+        fraction is there because a map whose top is the fuel on board holds no pull-up
+        at all; below the lowest there is no such need, and a free path used the
+        extension's error there (a fuel flow convex in the mass lies above its tangent):
+        the synthetic vehicle's ends-free path dived for one node to 52 kPa and was
+        priced at f' = −0.1 (ν = 0.56) for 3 kg, 0.18 %, below its true fuel.
         """
         a = np.asarray(acceleration, dtype=float)
         nu = self.ratio(a)[0]

@@ -1,36 +1,48 @@
-r"""The mass ratio ν of a constant-q schedule's own turns, and its derivatives in a.
+r"""The mass ratio ν of a schedule's own turns, and its derivatives in a.
 
-A constant-q schedule a_1..a_n flies sin γ_i = a_i k_i (Eq. 10, k = (dh/dV)_q / V)
-and turns at its own rate γ̇_i = a_i (D γ)_i, D the centred chord
-(γ_i+1 − γ_i−1) / (V_i+1 − V_i−1), one-sided chords at the ends
-(:func:`chord_matrix`), which is Eq. (12) with the acceleration's slope da/dV of
-the schedule. The chord is the stencil consistent with Eq. (15)'s trapezoid:
-with node weights ½ (V_i+1 − V_i−1) (½ ΔV at the ends) the nodes' turn terms sum
-to Σ_segments ½ (w_i + w_i+1) (γ_i+1 − γ_i), a Stieltjes sum of ∫ w dγ, so an
-odd–even zigzag of a, which the centred chord does not see inside, gains nothing
-at the ends either. (The second-order one-sided formula of :func:`numpy.gradient`
-weights the end node's two neighbours 4 : −1, and a direct optimiser found a
-zigzag of ±0.03 m/s^2 that pushed its ends over through them: the lesson of the
-free-altitude κ, :mod:`~hyperascent.trajectory._free_gravity`.) A map's
-trim flies Eq. (12) at constant a: γ̇_q(a) cos γ_q = a² l, l = (h'' − h'/V) / V
-(:func:`hyperascent.flight.constant_q.flight_path_rate`). The node's normal
-balance is the map's at the mass ratio ν_i (:mod:`~hyperascent.trajectory._free_normal`):
+A schedule a_1..a_n on fixed nodes (V_i, h_i) flies sin γ_i = a_i k_i at the
+nodes (Eq. 10: at constant q k = (dh/dV)_q / V, on a free path that plus the
+chord difference of :func:`free_path_slope`) and sin Γ_j = ā_j σ_j / V̄_j on the
+segments (σ_j the segment's chord of h, ā_j and V̄_j its nodes' means,
+:func:`segment_angles`). It turns at the rate γ̇_i = a_i (dγ/dV)_i with
 
-    ν_i Q_i(a_i / ν_i) = P_i(a),
+    (dγ/dV)_i = (Γ_i − Γ_i−1) / (½ (V_i+1 − V_i−1)),   ends: (Γ_1 − γ_1) / (½ ΔV_1)
+    and (γ_n − Γ_n−1) / (½ ΔV_n−1)
+
+(:func:`turn_stencil`), which at constant q is Eq. (12) with the schedule's own
+da/dV. The stencil is consistent with Eq. (15)'s trapezoid: with node weights
+½ (V_i+1 − V_i−1) (½ ΔV at the ends) the nodes' dγ/dV sum to γ_n − γ_1 exactly,
+a Stieltjes sum of ∫ w dγ, so no schedule turns for free inside. It is compact: an
+odd–even zigzag of the altitudes (or of a) bends every segment against the next
+and is seen at every node. Its two predecessors were not: session 23's centred
+chord of the node angles, (γ_i+1 − γ_i−1) / (V_i+1 − V_i−1), is blind to that mode
+inside, and on free paths the (a, q) optimiser zigzagged q between 76 and 93 kPa
+on MAX-1B's map (11 nodes, ends free) with turns it did not pay for; the
+second-order one-sided formula of :func:`numpy.gradient` before it weights an end
+node's two neighbours 4 : −1, which a direct optimiser used to push its ends over
+(the lesson of the free-altitude κ, :mod:`~hyperascent.trajectory._free_gravity`).
+
+A map's trim flies Eq. (12) at constant a: γ̇_q(a) cos γ_q = a² l,
+l = (h'' − h'/V) / V (:func:`hyperascent.flight.constant_q.flight_path_rate`). The
+node's normal balance is the map's at the mass ratio ν_i
+(:mod:`~hyperascent.trajectory._free_normal`):
+
+    ν_i Q_i(κ_i a_i / ν_i) = P_i(a),
     P_i = V_i γ̇_i + n_0,i(γ_i),    Q_i(x) = V_i l_i x² / cos γ_q(x) + n_0,i(γ_q(x)),
 
 with the free-fall normal of flight due east on the equator, which is exactly
 n_0,i(γ) = A_i cos γ + B_i (gravity and the centrifugal terms scale with cos γ,
 the Coriolis term 2 ω V does not; A_i and B_i from
 :func:`~hyperascent.trajectory._free_normal.free_fall_parts`). ν_i is the
-fixed point ν ← P_i / Q_i(a_i / ν), and by the implicit-function theorem
+fixed point ν ← P_i / Q_i(κ_i a_i / ν), and by the implicit-function theorem
 
-    ∂ν_i/∂a_j = (∂P_i/∂a_j − δ_ij Q_i'(x)) / (Q_i(x) − x Q_i'(x)),   x = a_i / ν_i,
-    ∂P_i/∂a_j = V_i (δ_ij (D γ)_i + a_i D_ij γ_j') − δ_ij A_i sin γ_i γ_i',
-    γ_j' = k_j / cos γ_j,
-    Q_i'(x) = V_i l_i (2 x / c + x³ k_i² / c³) − A_i x k_i² / c,   c = cos γ_q(x).
+    ∂ν_i/∂a_j = (∂P_i/∂a_j − δ_ij κ_i Q_i'(x)) / (Q_i(x) − x Q_i'(x)),   x = κ_i a_i / ν_i,
+    ∂P_i/∂a_j = V_i (δ_ij (dγ/dV)_i + a_i ∂(dγ/dV)_i/∂a_j) − δ_ij A_i sin γ_i γ_i',
+    γ_j' = k_j / cos γ_j,   ∂Γ_j/∂a_j = ∂Γ_j/∂a_j+1 = ½ σ_j / (V̄_j cos Γ_j),
+    Q_i'(x) = V_i l_i (2 x / c + x³ k_i² / c³) − A_i x k_i² / c,   c = cos γ_q(x),
 
-ν_i depends on a_i−1, a_i, a_i+1 (a_1, a_2 and a_n−1, a_n at the ends): D is tridiagonal.
+κ the tangential factor (1 at constant q, :func:`tangential_factor`). ν_i depends on
+a_i−1, a_i, a_i+1 (a_1, a_2 and a_n−1, a_n at the ends): its Jacobian is tridiagonal.
 """
 
 from __future__ import annotations
@@ -42,31 +54,73 @@ from hyperascent.trajectory._free_gravity import gravity, level_slope, node_slop
 from hyperascent.trajectory._free_normal import MapTurn
 from hyperascent.trajectory._optimize_path import Path
 
-__all__ = ["ConstantQTurns", "PathTurns", "chord_matrix", "free_path_slope", "tangential_factor"]
+__all__ = ["ConstantQTurns", "PathTurns", "free_path_slope", "path_turn_rate", "segment_angles",
+           "tangential_factor", "turn_stencil"]
 
-def chord_matrix(speed) -> np.ndarray:
-    """D with (D y)_i = (y_i+1 − y_i−1) / (V_i+1 − V_i−1), one-sided chords at the ends [s/m].
+def segment_angles(speed, altitude, acceleration) -> tuple[np.ndarray, np.ndarray]:
+    """(Γ_j [rad], ∂Γ_j/∂a_j = ∂Γ_j/∂a_j+1 [s^2/m]) of the segments between the nodes.
+
+    sin Γ_j = ā_j σ_j / V̄_j (Eq. 10 on the segment): σ_j = (h_j+1 − h_j) / (V_j+1 − V_j)
+    the segment's chord, ā_j and V̄_j its nodes' means.
 
     Parameters
     ----------
-    speed : array_like
-        The nodes' V [m/s], increasing, at least 2.
+    speed, altitude, acceleration : array_like
+        The nodes' V [m/s], h [m] and a [m/s^2], shape (n,), n >= 2.
+
+    Raises
+    ------
+    InputError
+        If |sin Γ| >= 1 on a segment.
+    """
+    v, h, a = (np.asarray(x, dtype=float) for x in (speed, altitude, acceleration))
+    chord = np.diff(h) / np.diff(v)
+    mid_speed = 0.5 * (v[1:] + v[:-1])
+    sine = 0.5 * (a[1:] + a[:-1]) * chord / mid_speed
+    if np.any(np.abs(sine) >= 1.0):
+        raise InputError("acceleration", float(np.max(np.abs(a))),
+                         "|a (dh/dV) / V| < 1 on every segment (sin γ of Eq. 10)")
+    angle = np.arcsin(sine)
+    return angle, 0.5 * chord / (mid_speed * np.cos(angle))
+
+
+def turn_stencil(speed) -> tuple[np.ndarray, np.ndarray]:
+    """(S [s/m], E [s/m]) with dγ/dV at the nodes = S Γ + E γ (module docstring).
+
+    Node i's rate is the difference of its two segments' angles over its trapezoid
+    weight ½ (V_i+1 − V_i−1); at the ends the segment's angle less the node's own over
+    ½ ΔV. Shapes (n, n − 1) and (n, n) (E nonzero at the two ends only).
+    """
+    v = np.asarray(speed, dtype=float)
+    n = v.size
+    width = np.empty(n)
+    width[1:-1] = 0.5 * (v[2:] - v[:-2])
+    width[0], width[-1] = 0.5 * (v[1] - v[0]), 0.5 * (v[-1] - v[-2])
+    segments, nodes = np.zeros((n, n - 1)), np.zeros((n, n))
+    segments[np.arange(n - 1), np.arange(n - 1)] += 1.0
+    segments[np.arange(1, n), np.arange(n - 1)] -= 1.0
+    nodes[0, 0], nodes[-1, -1] = -1.0, 1.0
+    return segments / width[:, None], nodes / width[:, None]
+
+
+def path_turn_rate(speed, altitude, acceleration, path_angle) -> np.ndarray:
+    """dγ/dV at the nodes of a path [rad s/m]: :func:`turn_stencil` of its segments.
+
+    Parameters
+    ----------
+    speed, altitude, acceleration : array_like
+        The nodes' V [m/s], h [m] and a [m/s^2], shape (n,), n >= 2.
+    path_angle : array_like
+        The nodes' γ [rad] (used at the two ends).
 
     Returns
     -------
     numpy.ndarray
-        Shape (n, n), tridiagonal.
+        γ̇ / a at each node; γ̇ = a dγ/dV.
     """
-    speed = np.asarray(speed, dtype=float)
-    n = speed.size
-    matrix = np.zeros((n, n))
-    span = speed[2:] - speed[:-2]
-    inside = np.arange(1, n - 1)
-    matrix[inside, inside + 1] = 1.0 / span
-    matrix[inside, inside - 1] = -1.0 / span
-    matrix[0, :2] = np.array([-1.0, 1.0]) / (speed[1] - speed[0])
-    matrix[-1, -2:] = np.array([-1.0, 1.0]) / (speed[-1] - speed[-2])
-    return matrix
+    segments, nodes = turn_stencil(speed)
+    return segments @ segment_angles(speed, altitude, acceleration)[0] \
+        + nodes @ np.asarray(path_angle, dtype=float)
 
 
 class PathTurns:
@@ -94,13 +148,14 @@ class PathTurns:
         Sweeps of the fixed point before it is refused.
     """
 
-    def __init__(self, climb: MapTurn, path_slope, factor=1.0, tolerance: float = 1e-13,
-                 max_sweeps: int = 60):
+    def __init__(self, climb: MapTurn, path_slope, factor, altitude,
+                 tolerance: float = 1e-13, max_sweeps: int = 60):
         self.climb = climb
         self.speed = climb.speed
+        self.altitude = np.asarray(altitude, dtype=float)
         self.slope = np.asarray(path_slope, dtype=float)
         self.factor = np.broadcast_to(np.asarray(factor, dtype=float), self.speed.shape)
-        self.chord = chord_matrix(self.speed)
+        self.segments, self.nodes = turn_stencil(self.speed)
         self.tolerance, self.max_sweeps = tolerance, max_sweeps
 
     @classmethod
@@ -116,11 +171,11 @@ class PathTurns:
         """
         climb = MapTurn.at(path.mach, path.speed, path.altitude, path.dynamic_pressure)
         if path.acceleration_factor is None:
-            return cls(climb, climb.slope, 1.0, **options)
+            return cls(climb, climb.slope, 1.0, path.altitude, **options)
         level = level_slope(path.mach, path.dynamic_pressure, path.speed, path.altitude)
         slope = free_path_slope(path.speed, path.altitude, level, climb.slope)
         return cls(climb, slope, tangential_factor(path.altitude, slope, climb.slope),
-                   **options)
+                   path.altitude, **options)
 
     def free_fall(self, angle) -> np.ndarray:
         """n_0 = A cos γ + B at the nodes [m/s^2]."""
@@ -144,10 +199,16 @@ class PathTurns:
         """(P = V γ̇ + n_0(γ) [m/s^2], ∂P_i/∂a_j [-]) of the schedule ``acceleration`` [m/s^2]."""
         a = np.asarray(acceleration, dtype=float)
         gamma = self.angle(a)
-        d_gamma = self.chord @ gamma
+        angle, angle_slope = segment_angles(self.speed, self.altitude, a)
+        d_gamma = self.segments @ angle + self.nodes @ gamma
         normal = self.speed * a * d_gamma + self.free_fall(gamma)
         gamma_slope = self.slope / np.cos(gamma)
-        jacobian = (self.speed * a)[:, None] * self.chord * gamma_slope[None, :]
+        n = a.size
+        angles = np.zeros((n - 1, n))  # ∂Γ_j/∂a: the segment's two nodes
+        angles[np.arange(n - 1), np.arange(n - 1)] = angle_slope
+        angles[np.arange(n - 1), np.arange(1, n)] = angle_slope
+        rate = self.segments @ angles + self.nodes * gamma_slope[None, :]
+        jacobian = (self.speed * a)[:, None] * rate
         jacobian[np.diag_indices_from(jacobian)] += (self.speed * d_gamma
                                                      - self.climb.cosine * np.sin(gamma)
                                                      * gamma_slope)
@@ -161,7 +222,7 @@ class PathTurns:
         InputError
             If the schedule needs negative lift somewhere (P <= 0).
         ConvergenceError
-            If ν's fixed point does not settle.
+            If ν's fixed point does not settle or diverges.
         """
         a = np.asarray(acceleration, dtype=float)
         if path_value is None:
@@ -173,7 +234,11 @@ class PathTurns:
         tangential = self.factor * a
         nu = np.ones_like(a)
         for _ in range(self.max_sweeps):
-            new = path_value / self.climb.normal(tangential / nu)[0]
+            try:
+                new = path_value / self.climb.normal(tangential / nu)[0]
+            except InputError as error:  # a' = κ a / ν left every constant-q climb
+                raise ConvergenceError(f"the mass ratio ν diverged (a' = κ a / ν reached "
+                                       f"{error.value}, beyond any constant-q climb)") from None
             settled = bool(np.all(np.abs(new - nu) <= self.tolerance))
             nu = new
             if settled:
@@ -206,7 +271,7 @@ class ConstantQTurns(PathTurns):
 
     def __init__(self, path: Path, tolerance: float = 1e-13, max_sweeps: int = 60):
         climb = MapTurn.at(path.mach, path.speed, path.altitude, path.dynamic_pressure)
-        super().__init__(climb, climb.slope, 1.0, tolerance, max_sweeps)
+        super().__init__(climb, climb.slope, 1.0, path.altitude, tolerance, max_sweeps)
 
 
 def free_path_slope(speed, altitude, level, climb_slope) -> np.ndarray:

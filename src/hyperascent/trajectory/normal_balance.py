@@ -47,7 +47,7 @@ from hyperascent.flight.constant_q import flight_path_angle
 from hyperascent.trajectory._free_gravity import gravity
 from hyperascent.trajectory._free_normal import equivalent_fraction, normal_equivalent
 from hyperascent.trajectory._turn_pricing import ACCELERATION_REACH, Pricing
-from hyperascent.trajectory._turns import chord_matrix
+from hyperascent.trajectory._turns import path_turn_rate
 from hyperascent.trajectory.fuel import node_fuel_history
 
 __all__ = ["ACCELERATION_REACH", "NormalBalance", "normal_balance", "turn_summary"]
@@ -176,7 +176,7 @@ def normal_balance(trajectory, model, *, empty_mass: float | None = None,
                                     low_inclusive=False, unit="m/s^2"), dtype=float)
     mach, q = np.asarray(t.mach, dtype=float), np.asarray(t.dynamic_pressure, dtype=float)
     gamma = np.asarray(t.flight_path_angle, dtype=float)
-    rate = a * (chord_matrix(speed) @ gamma)
+    rate = a * path_turn_rate(speed, altitude, a, gamma)
     g = gravity(altitude)
     factor = (a + g * np.sin(gamma)) / (a + g * np.sin(flight_path_angle(speed, a, q)))
     capacity = float(model.fuel_capacity)

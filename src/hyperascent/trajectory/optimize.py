@@ -363,10 +363,17 @@ def _free_own_turn_ascent(base: Problem, empty_mass: float, q_low, q_high, angle
     mapped = _free_ascent(base, q_low, q_high, angle, count, seed)
     q_map = np.asarray(mapped.dynamic_pressure, dtype=float)
     map_turning = TurningProblem(free_problem(base, q_map), empty_mass)
-    a_map = map_turning.project(np.asarray(mapped.acceleration, dtype=float))
+    a_map = np.asarray(mapped.acceleration, dtype=float)
+    starts = []
+    try:
+        a_map = map_turning.project(a_map)
+        starts.append((a_map, q_map))
+    except (InputError, ConvergenceError):
+        # its turns are past any equivalent point (path A's pull-up, ν = 1.95): its own
+        # end angles bound the ends, and it is not a start
+        pass
     end_sines = tuple(float(v) for v in a_map[[0, -1]] * end_slopes(map_turning.turns))
-    starts = [(a_map, q_map)]
-    for level in (q_high[1], q_low[1], 0.5 * (q_low[1] + q_high[1]))[:count - 1]:
+    for level in (q_high[1], q_low[1], 0.5 * (q_low[1] + q_high[1]))[:max(count - 1, 1)]:
         q = np.clip(np.full(q_map.size, level), q_low, q_high)
         try:
             problem = free_problem(base, q)
@@ -376,6 +383,9 @@ def _free_own_turn_ascent(base: Problem, empty_mass: float, q_low, q_high, angle
             # a profile whose fixed ends dive too steeply to trim, or that the own turns
             # cannot fly: not a start
             continue
+    if not starts:
+        raise ConvergenceError("no start of the own-turn free-altitude problem lies on its "
+                               "envelope (every projection failed)")
     a, q, converged, message = free_turning_schedule(base, empty_mass, q_low, q_high, angle,
                                                      end_sines, starts)
     turning = TurningProblem(free_problem(base, q), empty_mass,

@@ -36,6 +36,12 @@ def interior_flow(force_t, force_n, _mass):
 
 def force_only_map(flow, mach, accelerations, fractions, q_lines, empty_mass=None):
     """Surrogate of the map of ``flow(force_t [N], force_n [N], mass [kg]) -> kg/s``."""
+    return Surrogate.from_map(force_only_dataset(flow, mach, accelerations, fractions, q_lines),
+                              empty_mass=empty_mass)
+
+
+def force_only_dataset(flow, mach, accelerations, fractions, q_lines):
+    """The map (an xarray Dataset) of :func:`force_only_map`."""
     from hyperascent.maps.grid import MapGrid
     from hyperascent.maps.runner import map_dataset
     from hyperascent.maps.variables import empty_record
@@ -54,25 +60,37 @@ def force_only_map(flow, mach, accelerations, fractions, q_lines, empty_mass=Non
         record.update(status="trimmed", converged=True, reason="converged", mode="scram",
                       fuel_mass_flow=float(flow(force_t, force_n, mass)), evaluations=1)
         records[point] = record
-    ds = map_dataset(grid, records, {"vehicle_name": "force-only", "fuel_capacity": CAPACITY,
-                                     "vehicle_file_hash": "0" * 16})
-    return Surrogate.from_map(ds, empty_mass=empty_mass)
+    return map_dataset(grid, records, {"vehicle_name": "force-only", "fuel_capacity": CAPACITY,
+                                       "vehicle_file_hash": "0" * 16})
 
 
-def chord_rate(acceleration, gamma, speed) -> np.ndarray:
-    """γ̇ = a dγ/dV by the centred chord, one-sided at the ends [rad/s] (node by node)."""
-    rate = np.empty(len(speed))
-    for i in range(len(speed)):
-        before, after = max(i - 1, 0), min(i + 1, len(speed) - 1)
-        rate[i] = acceleration[i] * (gamma[after] - gamma[before]) / (speed[after]
-                                                                      - speed[before])
+def segment_rate(acceleration, gamma, speed, altitude) -> np.ndarray:
+    """γ̇ = a dγ/dV from the segments' angles, node by node [rad/s].
+
+    Each segment's angle is sin Γ = (mean a) (its chord dh/dV) / (mean V); a node's rate
+    is its later segment's angle less its earlier one's over half the span of the two,
+    and at an end the segment's angle less the node's own over half the segment.
+    """
+    n = len(speed)
+
+    def segment(j):
+        chord = (altitude[j + 1] - altitude[j]) / (speed[j + 1] - speed[j])
+        mean_a = 0.5 * (acceleration[j] + acceleration[j + 1])
+        return math.asin(mean_a * chord / (0.5 * (speed[j] + speed[j + 1])))
+
+    rate = np.empty(n)
+    for i in range(n):
+        later = segment(i) if i < n - 1 else gamma[i]
+        earlier = segment(i - 1) if i > 0 else gamma[i]
+        span = speed[min(i + 1, n - 1)] - speed[max(i - 1, 0)]
+        rate[i] = acceleration[i] * (later - earlier) / (0.5 * span)
     return rate
 
 
 def path_fuel(flow, mach, speed, altitude, acceleration, gamma, fuel_fraction_start):
-    """The history of Eq. (15) with the schedule's own forces (γ̇: :func:`chord_rate`)."""
+    """The history of Eq. (15) with the schedule's own forces (γ̇: :func:`segment_rate`)."""
     a = np.asarray(acceleration, dtype=float)
-    rate = chord_rate(a, gamma, speed)
+    rate = segment_rate(a, gamma, speed, altitude)
     normal = speed * rate + free_fall_normal(mach, altitude, gamma)
     tangential = a + gravity(altitude) * np.sin(gamma)
     def truth(i, f):

@@ -313,8 +313,31 @@ def test_own_turn_rows_are_priced_on_their_own_turns(capsys, tmp_path):
                                                      rel=1e-12)
 
 
+def test_free_altitude_own_turn_rows(capsys, tmp_path):
+    """``--q-kpa free --own-turn``: the free path and the constant-q rows beside it are all
+    priced on their own turns (each fuel is its normal balance), and say so. The map is the
+    synthetic vehicle whose fuel flow depends only on its forces (the closed-form map's is
+    independent of the mass, which no turn's equivalent mass can price)."""
+    from _force_only_map import EMPTY, force_only_dataset, interior_flow
+
+    ds = force_only_dataset(interior_flow, np.linspace(7.0, 9.0, 9), np.arange(6.0),
+                            np.linspace(0.0, 1.0, 5), (50e3, 75e3, 100e3))
+    ds.attrs["empty_mass"] = EMPTY
+    path = tmp_path / "force_only.nc"
+    save_map(ds, path)
+    payload = run_json(capsys, "--map", str(path), "--q-kpa", "free", "--nodes", "6",
+                       "--fuel", "0.5", "--starts", "4", "--method", "direct", "--own-turn")
+    rows = payload["results"]
+    assert rows[-1]["method"] == "free altitude, q in 50-100 kPa (own turn)"
+    assert all(row["method"].endswith("(own turn)") for row in rows)
+    assert rows[-1]["converged"]
+    for row in rows:
+        assert row["normal_balance_fuel_kg"] == pytest.approx(row["fuel_used_kg"], rel=1e-8)
+
+
 @pytest.mark.parametrize(("args", "words"), [
-    (["--q-kpa", "free", "--own-turn"], "--own-turn: only at a constant"),
+    (["--q-kpa", "free", "--own-turn", "--no-climb-gravity"],
+     "--own-turn with --no-climb-gravity"),
     (["--own-turn", "--solver", "ipopt"], "--own-turn with --solver ipopt"),
 ])
 def test_bad_own_turn_options_are_named(args, words, capsys, tmp_path):

@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 import pytest
-from _force_only_map import CAPACITY, EMPTY, chord_rate, force_only_map, path_fuel
+from _force_only_map import CAPACITY, EMPTY, force_only_map, path_fuel, segment_rate
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -126,7 +126,7 @@ def test_a_pull_up_from_the_top_of_the_map_needs_the_reach(surrogate):
     # the synthetic fuel flow is linear in the mass, so the first-order extension is exact
     mass = EMPTY + reached.fuel_fraction * CAPACITY
     speed, altitude, gamma = path.speed, path.altitude, path.flight_path_angle
-    normal = (speed * chord_rate(a, gamma, speed)
+    normal = (speed * segment_rate(a, gamma, speed, altitude)
               + free_fall_normal(MACH, altitude, gamma))
     force_t = mass / reached.mass_ratio * (a + gravity(altitude) * np.sin(gamma))
     assert reached.fuel_mass_flow == pytest.approx(

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from _force_only_map import chord_rate, force_only_map, interior_flow, path_fuel
+from _force_only_map import force_only_map, interior_flow, path_fuel, segment_rate
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import minimize
@@ -23,7 +23,6 @@ from scipy.optimize import minimize
 from hyperascent.errors import InputError
 from hyperascent.flight.constant_q import flight_path_angle, flight_path_rate
 from hyperascent.trajectory import Surrogate, normal_balance, optimize_ascent
-from hyperascent.trajectory._free_gravity import node_slope
 from hyperascent.trajectory._free_normal import free_fall_normal, map_normal, normal_equivalent
 from hyperascent.trajectory._optimize_inputs import checked_problem
 from hyperascent.trajectory._optimize_path import (
@@ -32,7 +31,7 @@ from hyperascent.trajectory._optimize_path import (
 )
 from hyperascent.trajectory._optimize_turns import TurningProblem
 from hyperascent.trajectory._turn_pricing import Pricing
-from hyperascent.trajectory._turns import ConstantQTurns, chord_matrix
+from hyperascent.trajectory._turns import ConstantQTurns, path_turn_rate, turn_stencil
 from hyperascent.trajectory.schedule import build_trajectory
 
 DATA = Path(__file__).resolve().parents[3] / "examples" / "data"
@@ -101,7 +100,7 @@ def test_mass_ratio_is_the_normal_equivalent(wiggle):
     a = np.linspace(2.0, 8.0, 12) + 0.5 * np.asarray(wiggle)
     nu = ConstantQTurns(path).ratio(a)[0]
     gamma = flight_path_angle(path.speed, a, path.dynamic_pressure)
-    rate = chord_rate(a, gamma, path.speed)
+    rate = segment_rate(a, gamma, path.speed, path.altitude)
     expected = normal_equivalent(path.mach, path.speed, path.altitude, path.dynamic_pressure,
                                  a, 1.0, gamma, rate, 0.5, EMPTY, CAPACITY).mass_ratio
     assert nu == pytest.approx(expected, rel=1e-12)
@@ -120,17 +119,32 @@ def test_mass_ratio_jacobian_matches_differences(path):
 
 @settings(max_examples=30, deadline=None)
 @given(st.lists(st.floats(0.1, 5.0), min_size=2, max_size=12),
-       st.lists(st.floats(-3.0, 3.0), min_size=12, max_size=12))
-def test_chord_matrix_is_the_free_altitude_node_slope(steps, values):
-    """The same centred chord as the free-altitude κ's dh/dV (one-sided at the ends)."""
-    speed = 1000.0 + np.cumsum(steps)
-    y = np.asarray(values[:speed.size])
-    before = (np.roll(speed, 1), np.roll(y, 1))
-    after = (np.roll(speed, -1), np.roll(y, -1))
-    expected = node_slope(speed, y, *before, *after)
-    assert chord_matrix(speed) @ y == pytest.approx(expected, abs=1e-12 * (1 + np.abs(y).max()))
-    assert chord_matrix(speed) @ y == pytest.approx(chord_rate(np.ones(speed.size), y, speed),
-                                                    abs=1e-12 * (1 + np.abs(y).max()))
+       st.lists(st.floats(-3.0, 3.0), min_size=12, max_size=12),
+       st.lists(st.floats(0.5, 8.0), min_size=12, max_size=12))
+def test_turn_stencil_telescopes_and_sees_a_zigzag(steps, heights, accelerations):
+    """With Eq. (15)'s trapezoid weights the nodes' dγ/dV sum to γ_n − γ_1 exactly (no
+    turn for free inside); the kernel is the test's node-by-node form; and an odd–even
+    zigzag of the altitudes turns the path at every node (the centred chord of node
+    angles is blind to it inside)."""
+    speed = 1000.0 + 40.0 * np.cumsum(steps)
+    n = speed.size
+    altitude = 25e3 + 10.0 * np.asarray(heights[:n])
+    a = np.asarray(accelerations[:n])
+    gamma = np.radians(np.linspace(-1.0, 2.0, n))
+    rate = path_turn_rate(speed, altitude, a, gamma)
+    weight = np.empty(n)
+    weight[1:-1] = 0.5 * (speed[2:] - speed[:-2])
+    weight[0], weight[-1] = 0.5 * (speed[1] - speed[0]), 0.5 * (speed[-1] - speed[-2])
+    assert float(weight @ rate) == pytest.approx(gamma[-1] - gamma[0], abs=1e-12)
+    assert a * rate == pytest.approx(segment_rate(a, gamma, speed, altitude), rel=1e-10,
+                                     abs=1e-14)
+    segments, nodes = turn_stencil(speed)
+    assert segments.shape == (n, n - 1) and np.count_nonzero(nodes) == 2
+    if n >= 4:
+        zigzag = 25e3 + 5.0 * (-1.0) ** np.arange(n)
+        flat = np.zeros(n)
+        inside = path_turn_rate(speed, zigzag, np.full(n, 4.0), flat)[1:-1]
+        assert np.all(np.abs(inside) > 1e-6)
 
 
 @pytest.mark.parametrize(("acceleration", "fraction"), [
