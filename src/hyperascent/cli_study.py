@@ -110,6 +110,8 @@ def _format(result: dict) -> str:
                       f"  its turns off the map at {row['nodes_off_the_map']} nodes")
             if row["mass_ratio_range"]:
                 shown += " (ν {:.3f}-{:.3f})".format(*row["mass_ratio_range"])
+        if row["fuel_used_kg"] is not None and row.get("converged") is False:
+            shown += "  (not converged: see study.json)"
         lines.append(f"{'free':>8s} {'':6s}  {'free altitude ' + path:30s} {shown}")
     for row in result.get("own_turn", []):
         fuel, plain = row["fuel_used_kg"], row["map_turn_fuel_used_kg"]

@@ -203,7 +203,8 @@ def _free_row(trajectory, message: str, surrogate=None, empty_mass=None) -> dict
         return {"fuel_used_kg": None, "time_s": None, "message": message}
     row = {"fuel_used_kg": float(trajectory.fuel_used), "time_s": float(trajectory.total_time),
            "dynamic_pressure_Pa": [float(q) for q in trajectory.dynamic_pressure],
-           "mach": [float(m) for m in trajectory.mach], "message": trajectory.message}
+           "mach": [float(m) for m in trajectory.mach], "message": trajectory.message,
+           "converged": bool(trajectory.converged)}
     if surrogate is not None:
         row.update(_with_turns(trajectory, surrogate, empty_mass))
     return row
@@ -316,6 +317,14 @@ def _optimise(surrogate, grid: StudyGrid) -> tuple[list, dict]:
         free["constant"] = constant
         free["B"] = run_fixed_ends(surrogate, mach=mach, fuel_fraction_start=start,
                                    nodes=grid.nodes, bounds=grid.free_altitude_bounds)
+        if math.isfinite(getattr(surrogate, "empty_mass", math.nan)):  # on their own turns
+            own_a, _, message = run_free_altitude(
+                surrogate, mach=mach, fuel_fraction_start=start, nodes=grid.nodes,
+                bounds=grid.free_altitude_bounds, constant=False, own_turn=True)
+            free["A (own turn)"] = (own_a, message)
+            free["B (own turn)"] = run_fixed_ends(
+                surrogate, mach=mach, fuel_fraction_start=start, nodes=grid.nodes,
+                bounds=grid.free_altitude_bounds, own_turn=True)
     return runs, free
 
 
@@ -459,8 +468,9 @@ def run_ascent_study(out_dir, vehicle="max1a", grid: StudyGrid = DEMO_GRID, *,
     }
     if free:
         empty = vehicle.mass_properties(0.0).mass
-        result["free_altitude"] = {"A": _free_row(free_a, message_a, surrogate, empty),
-                                   "B": _free_row(free_b, message_b, surrogate, empty)}
+        result["free_altitude"] = {name: _free_row(*free[name], surrogate, empty)
+                                   for name in ("A", "B", "A (own turn)", "B (own turn)")
+                                   if name in free}
     result = _finite(result)  # NaN (a method that could not fly) -> None: strict JSON
     (out / "study.json").write_text(json.dumps(result, indent=2, allow_nan=False),
                                     encoding="utf-8")

@@ -109,7 +109,7 @@ def run_free_altitude(surrogate, *, mach, fuel_fraction_start: float, nodes: int
 
 
 def run_fixed_ends(surrogate, *, mach, fuel_fraction_start: float, nodes: int,
-                   bounds=FREE_BOUNDS):
+                   bounds=FREE_BOUNDS, own_turn: bool = False):
     """Return (free path with q at the top bound at both ends, or None; message).
 
     The paper's trajectory B (§IV.D, Fig. 19): a and q free at every inner
@@ -128,6 +128,8 @@ def run_fixed_ends(surrogate, *, mach, fuel_fraction_start: float, nodes: int,
         Nodes of the path [-].
     bounds : tuple of float
         (lowest, highest) q of the path [Pa]; default :data:`FREE_BOUNDS`.
+    own_turn : bool
+        Price it on its own turns (:func:`run_free_altitude`).
 
     Returns
     -------
@@ -139,7 +141,7 @@ def run_fixed_ends(surrogate, *, mach, fuel_fraction_start: float, nodes: int,
     trajectory, _, message = run_free_altitude(
         surrogate, mach=mach, fuel_fraction_start=fuel_fraction_start, nodes=nodes,
         bounds=bounds, dynamic_pressure_start=high, dynamic_pressure_end=high,
-        constant=False)
+        constant=False, own_turn=own_turn)
     return trajectory, message
 
 

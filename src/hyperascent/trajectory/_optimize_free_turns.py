@@ -213,7 +213,10 @@ def free_turning_schedule(base: Problem, empty_mass: float, q_low, q_high, max_a
     Returns
     -------
     acceleration, dynamic_pressure, converged, message
-        As :func:`~hyperascent.trajectory._optimize_free.free_schedule`.
+        As :func:`~hyperascent.trajectory._optimize_free.free_schedule`. Each feasible
+        start competes with the optima as it is (after 0 iterations, not converged):
+        on MAX-1B with the ends free SLSQP left the feasible constant-q start for
+        infeasible points.
     """
     n = base.path.size
     q_ref = float(np.max(q_high))
@@ -309,6 +312,13 @@ def free_turning_schedule(base: Problem, empty_mass: float, q_low, q_high, max_a
     results, failure = [], None
     for a0, q0 in starts:
         x0 = np.concatenate([a0, np.clip(q0, q_low, q_high) / q_ref])
+        try:  # the start itself competes: SLSQP may leave a feasible start for worse
+            kept = finish_free_turning(base, empty_mass, a0, q0, q_low, q_high, sine,
+                                       end_sines)
+        except (ConvergenceError, ValueError):
+            kept = None
+        if kept is not None and not kept[0]:
+            results.append((*kept, False, 0))
         try:
             found = minimize(objective, x0, jac=gradient, method="SLSQP", bounds=bounds,
                              constraints=[{"type": "ineq", "fun": inequalities,

@@ -349,53 +349,69 @@ def _free_own_turn_ascent(base: Problem, empty_mass: float, q_low, q_high, angle
                           count: int, seed: int) -> Trajectory:
     """Return the free-altitude direct optimum with every node priced on its own turn.
 
-    The map-turn free optimum (:func:`_free_ascent`), put on its own-turn envelope at
-    its q (:meth:`TurningProblem.project`, which lowers a only where it lies above), is
-    the first start and fixes the ends: sin γ_1 may not exceed its, sin γ_n may not fall
-    below its (:mod:`~hyperascent.trajectory._optimize_free_turns`; at constant q this
-    is holding a_1 and a_n at the map-turn optimum's or the own-turn envelope's where
-    lower). The other starts are the own-turn envelopes at constant q = q_high, q_low
-    and their mean (clipped to the ends' bounds).
+    The ends' flight-path angles are bounded by a reference ascent's (sin γ_1 no
+    larger, sin γ_n no smaller, :mod:`~hyperascent.trajectory._optimize_free_turns`):
+    the own-turn direct optimum on the free path's nodes at the corridor's top q (each
+    end clipped to its bounds), whose ends are held at the map-turn optimum's or the
+    own-turn envelope's where lower (:func:`_own_turn_ascent`). So the free problem
+    holds that constant-q ascent, which is its first start. Where it cannot be flown,
+    the map-turn free optimum's (:func:`_free_ascent`) on its own-turn envelope. Not
+    the map-turn optimum's first: its end angles are free in its own pricing (MAX-1B's
+    with the ends at 100 kPa starts at 2.5°, twice the climb's 1.24°, and from there the
+    own-turn optimum pushed over into a path SLSQP could not make feasible). The other
+    starts: the map-turn optimum on its own-turn envelope, and the own-turn envelopes
+    at q_low and at the corridor's middle.
     """
     if not base.climb_gravity:
         raise InputError("climb_gravity", False, "True with own_turn and free altitude (the "
                          "normal balance prices the path's own γ, and its gravity with it)")
     mapped = _free_ascent(base, q_low, q_high, angle, count, seed)
     q_map = np.asarray(mapped.dynamic_pressure, dtype=float)
-    map_turning = TurningProblem(free_problem(base, q_map), empty_mass)
-    a_map = np.asarray(mapped.acceleration, dtype=float)
-    starts = []
+    top = np.clip(np.full(q_map.size, q_high[1]), q_low, q_high)
+    starts, reference = [], None
     try:
-        a_map = map_turning.project(a_map)
-        starts.append((a_map, q_map))
-    except (InputError, ConvergenceError):
-        # its turns are past any equivalent point (path A's pull-up, ν = 1.95): its own
-        # end angles bound the ends, and it is not a start
-        pass
-    end_sines = tuple(float(v) for v in a_map[[0, -1]] * end_slopes(map_turning.turns))
-    for level in (q_high[1], q_low[1], 0.5 * (q_low[1] + q_high[1]))[:max(count - 1, 1)]:
-        q = np.clip(np.full(q_map.size, level), q_low, q_high)
+        constant = _own_turn_ascent(free_problem(base, top), empty_mass, "direct", None,
+                                    count, seed)
+    except (InputError, ConvergenceError):  # the top q cannot be flown on its own turns
+        constant = None
+    else:
+        a = np.asarray(constant.acceleration, dtype=float)
+        turns = TurningProblem(free_problem(base, top), empty_mass).turns
+        starts.append((a, top))
+        reference = (f"the own-turn optimum at q = {q_high[1] / 1e3:g} kPa",
+                     a[[0, -1]] * end_slopes(turns))
+    levels = (None, q_low[1], 0.5 * (q_low[1] + q_high[1]))
+    for level in levels[:max(count - 1, 1)]:
+        q = q_map if level is None else np.clip(np.full(q_map.size, level), q_low, q_high)
+        problem = free_problem(base, q)
+        turning = TurningProblem(problem, empty_mass)
         try:
-            problem = free_problem(base, q)
-            turning = TurningProblem(problem, empty_mass)
-            starts.append((turning.project(max_acceleration_schedule(problem), np.inf), q))
+            a = (turning.project(np.asarray(mapped.acceleration, dtype=float)) if level is None
+                 else turning.project(max_acceleration_schedule(problem), np.inf))
         except (InputError, ConvergenceError):
-            # a profile whose fixed ends dive too steeply to trim, or that the own turns
-            # cannot fly: not a start
+            # a profile whose fixed ends dive too steeply to trim, or turns past any
+            # equivalent point (path A's pull-up, ν = 1.95): not a start
             continue
-    if not starts:
-        raise ConvergenceError("no start of the own-turn free-altitude problem lies on its "
-                               "envelope (every projection failed)")
+        starts.append((a, q))
+        if reference is None and level is None:
+            reference = ("the map-turn optimum's on its own-turn envelope",
+                         a[[0, -1]] * end_slopes(turning.turns))
+    if reference is None:
+        raise ConvergenceError("no reference for the own-turn free-altitude problem's end "
+                               "angles: neither the top q nor the map-turn optimum can be "
+                               "flown on its own turns")
+    end_sines = tuple(float(v) for v in reference[1])
     a, q, converged, message = free_turning_schedule(base, empty_mass, q_low, q_high, angle,
                                                      end_sines, starts)
     turning = TurningProblem(free_problem(base, q), empty_mass,
                              end_accelerations=(float(a[0]), float(a[-1])))
+    kept = (f"; {constant.fuel_used:.10g} kg at the top q" if constant is not None else "")
     return turning_trajectory(
         turning, a, method="direct", converged=converged,
-        message=f"{message}; end angles bounded by the map-turn optimum's on its own-turn "
-                f"envelope (γ_1 <= {np.degrees(np.arcsin(end_sines[0])):.3f}°, γ_n >= "
-                f"{np.degrees(np.arcsin(end_sines[1])):.3f}°; the map-turn optimum burns "
-                f"{mapped.fuel_used:.6g} kg on the map's turn)")
+        message=f"{message}; end angles bounded by {reference[0]} (γ_1 <= "
+                f"{np.degrees(np.arcsin(end_sines[0])):.3f}°, γ_n >= "
+                f"{np.degrees(np.arcsin(end_sines[1])):.3f}°{kept}); the map-turn optimum "
+                f"burns {mapped.fuel_used:.6g} kg on the map's turn")
 
 
 def _free_ascent(base: Problem, q_low, q_high, angle: float, count: int, seed: int,

@@ -72,6 +72,20 @@ def test_free_altitude_paths_stay_in_the_corridor_and_b_holds_the_top_at_both_en
         low, high = path["mass_ratio_range"]  # the toy's paths turn hard: some nodes off it
         assert 0.0 < low <= high and path["nodes_off_the_map"] >= 0
         assert (path["fuel_with_turns_kg"] is None) == (path["nodes_off_the_map"] > 0)
+    # and both optimised on their own turns (the normal balance inside the solver): the
+    # fuel is its own normal balance, every node within the map's reach. (On this coarse
+    # toy map SLSQP may not improve on its first start, the own-turn optimum at 100 kPa,
+    # which is then the answer, not converged; the solver's optimality is checked on the
+    # synthetic vehicle, tests/unit/trajectory/test_free_own_turn.py.)
+    for name in ("A (own turn)", "B (own turn)"):
+        path = result["free_altitude"][name]
+        assert path["fuel_used_kg"] is not None, path["message"]
+        assert "at the top q" in path["message"]
+        assert path["nodes_off_the_map"] == 0
+        assert path["fuel_with_turns_kg"] == pytest.approx(path["fuel_used_kg"], rel=1e-9)
+        assert all(60e3 - 1e-6 <= q <= 100e3 + 1e-6 for q in path["dynamic_pressure_Pa"])
+    assert result["free_altitude"]["B (own turn)"]["dynamic_pressure_Pa"][0] == pytest.approx(
+        100e3)
 
 
 def test_the_report_holds_the_dynamic_pressure_and_free_altitude_sections(study):

@@ -178,3 +178,21 @@ def test_free_own_turn_is_refused_where_it_is_not_built(interior, keyword, name)
     with pytest.raises(InputError) as error:
         optimize_ascent(interior, 7.0, 9.0, "free", 0.5, nodes=4, own_turn=True, **keyword)
     assert error.value.name == name
+
+
+def test_max1b_free_own_turn_with_fixed_ends_keeps_the_top_q(max1b):
+    """MAX-1B refined map, ends at 100 kPa (the paper's B), 26 nodes in Mach: on the map's
+    turn the free path dips to 94.8 kPa at Mach 4.6 for 0.05 kg (8 starts); on its own
+    turns it stays within 0.2 kPa of 100 kPa and within 1e-5 of the own-turn constant-q
+    optimum on the same nodes (1898.03 kg, session 24), which it contains."""
+    own = optimize_ascent(max1b, 4.5, 7.0, "free", 0.5, nodes=26, starts=2, own_turn=True,
+                          dynamic_pressure_start=100e3, dynamic_pressure_end=100e3)
+    constant = optimize_ascent(max1b, 4.5, 7.0, 100e3, 0.5, nodes=26, spacing="mach",
+                               own_turn=True)
+    assert own.own_turn and "at the top q" in own.message
+    assert constant.fuel_used * (1 - 1e-5) <= own.fuel_used <= constant.fuel_used * (1 + 1e-9)
+    assert own.dynamic_pressure.min() > 99.8e3
+    balance = normal_balance(own, max1b)
+    assert balance.covered.all()
+    assert balance.fuel_used == pytest.approx(own.fuel_used, rel=1e-9)
+    assert 0.9 < balance.mass_ratio.min() and balance.mass_ratio.max() < 1.08
