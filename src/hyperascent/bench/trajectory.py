@@ -183,6 +183,21 @@ def run_trajectory_benchmarks(repeats: int = 3, nodes: int = 50) -> list[dict]:
                             f"first): Mach 7 -> 13, n = {nodes}", **timing,
                     "per_second": 1.0 / timing["median"],
                     "fuel_used": float(trajectories["own_turn"].fuel_used)})
+    own_multi_q = Surrogate.from_map(closed_form_map(
+        mach=np.linspace(7.0, 13.0, 13), acceleration=np.arange(0.0, 7.0),
+        fuel_fraction=np.linspace(0.0, 1.0, 11), dynamic_pressure=(50e3, 75e3, 100e3)),
+        empty_mass=EMPTY_MASS)
+
+    def solve_free_own_turn():
+        trajectories["free", "own_turn"] = optimize_ascent(
+            own_multi_q, 7.0, 13.0, "free", method="direct", nodes=11, own_turn=True)
+    timing = time_call(solve_free_own_turn, repeats=1, warmup=0)
+    results.append({"name": "optimize_ascent free altitude on its own turns (the map-turn free "
+                            "optimum and the 100 kPa own-turn one first): Mach 7 -> 13, n = 11",
+                    **timing, "per_second": 1.0 / timing["median"],
+                    "fuel_used": float(trajectories["free", "own_turn"].fuel_used),
+                    "note": "a timing case: this map's fuel flow barely depends on the mass, "
+                            "which the normal balance prices (docs/models/trajectory.md)"})
     sim = time_call(lambda: simulate(TankOnly(), best, trim_function=closed_form_trim),
                     repeats=repeats)
     results.append({"name": f"simulate (closed-form trims, {2 * nodes - 1} samples)", **sim,

@@ -12,11 +12,12 @@ per unit mass are the node's along *and* normal to its flight path
     ν = (V γ̇ + n_0(γ)) / (V γ̇_q(a') + n_0(γ_q(a'))),
     κ = (a + g sin γ) / (a + g sin γ_q(a)),
 
-with the path's γ (``Trajectory.flight_path_angle``), γ̇ = a dγ/dV by the
-centred chord (γ_i+1 − γ_i−1) / (V_i+1 − V_i−1), one-sided chords at the ends:
-the stencil consistent with Eq. (15)'s trapezoid (session 23,
-:mod:`~hyperascent.trajectory._turns`; until then :func:`numpy.gradient`, second
-order at the ends, whose end weights a direct optimiser exploited), g the US 1976
+with the path's γ (``Trajectory.flight_path_angle``), γ̇ = a dγ/dV from the
+difference of the segments' angles, sin Γ = ā σ / V̄ with σ the segment's chord
+of h(V) (:func:`~hyperascent.trajectory._turns.path_turn_rate`): the compact
+stencil consistent with Eq. (15)'s trapezoid (session 24; in session 23 the
+centred chord of the node angles, which is blind to an odd–even zigzag; before it
+:func:`numpy.gradient`, whose end weights a direct optimiser exploited), g the US 1976
 gravity at the node, γ_q and γ̇_q the constant-q climb's at the
 node's q (Eqs. 11 and 12) and m_e the empty mass. The same forces give the same
 trim, so that map point's fuel flow is the node's. Checked against full MAX-1B
@@ -65,7 +66,7 @@ class NormalBalance:
         needs negative lift, which no map point has) or where the fixed point for ν
         does not settle; such a node is not covered.
     flight_path_rate : numpy.ndarray
-        The path's γ̇ = a dγ/dV [rad/s] (the centred chord, module docstring).
+        The path's γ̇ = a dγ/dV [rad/s] (the segments' angles, module docstring).
     acceleration : numpy.ndarray
         a' of the equivalent map point [m/s^2] (NaN where ν is).
     fuel_fraction : numpy.ndarray
