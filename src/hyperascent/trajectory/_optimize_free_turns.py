@@ -77,6 +77,7 @@ class _Nodes:
 
     @classmethod
     def at(cls, mach, dynamic_pressure) -> _Nodes:
+        """Return the nodes at Mach numbers ``mach`` [-] and ``dynamic_pressure`` [Pa]."""
         speed, altitude = speed_and_altitude(dynamic_pressure, mach)
         return cls(speed, altitude, level_slope(mach, dynamic_pressure, speed, altitude),
                    MapTurn.at(mach, speed, altitude, dynamic_pressure))

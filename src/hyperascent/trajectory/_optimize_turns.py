@@ -1,4 +1,4 @@
-r"""A constant-q ascent priced with each node's own turn: the normal balance in the solvers.
+r"""An ascent priced with each node's own turn: the normal balance in the solvers.
 
 :class:`~hyperascent.trajectory._optimize_problem.Problem` prices node i at the
 map's trim (M_i, a_i, f_i, q), which flies the constant-q climb at constant a
@@ -6,13 +6,15 @@ map's trim (M_i, a_i, f_i, q), which flies the constant-q climb at constant a
 at constant q) and needs another lift. :class:`TurningProblem` prices every
 node at the map point that holds its own turn (:mod:`~hyperascent.trajectory.normal_balance`),
 
-    mdot_i = mdot_f(M_i, a_i / ν_i, ν_i f_i + (ν_i − 1) m_e / C, q),
+    mdot_i = mdot_f(M_i, κ_i a_i / ν_i, ν_i f_i + (ν_i − 1) m_e / C, q_i),
 
-ν(a) from :class:`~hyperascent.trajectory._turns.ConstantQTurns` (a function of
-a_i−1, a_i, a_i+1 and not of the fuel), extended to first order past the map's
+ν(a) from :class:`~hyperascent.trajectory._turns.PathTurns` (a function of
+a_i−1, a_i, a_i+1 and not of the fuel; κ = 1 at constant q, and on a free path's
+fixed q the tangential factor, :mod:`~hyperascent.trajectory._optimize_free_turns`
+choosing the q), extended to first order past the map's
 axes as :func:`~hyperascent.trajectory.normal_balance.normal_balance` does
 (:class:`~hyperascent.trajectory._turn_pricing.Pricing`). The envelope is the
-equivalent point's, a_i / ν_i <= a_max(M_i, f'_i, q), and the direct solver also
+equivalent point's, κ_i a_i / ν_i <= a_max(M_i, f'_i, q_i), and the direct solver also
 keeps every equivalent point within the model's reach
 (:meth:`TurningProblem.inequalities`).
 
@@ -63,6 +65,10 @@ class TurningProblem:
         (a_1, a_n) held fixed [m/s^2], and with them the flight-path angles at both
         ends (sin γ = a (dh/dV)_q / V): the direct solver's bounds and
         :meth:`project`'s target there. None: the ends are free.
+    turns : PathTurns
+        ν(a) of the path's nodes (constant q or free, :meth:`PathTurns.on_path`).
+    kappa : numpy.ndarray
+        κ_i, a' = κ a / ν [-] (1 at constant q).
     """
 
     problem: Problem
