@@ -13,8 +13,9 @@ segments (σ_j the segment's chord of h, ā_j and V̄_j its nodes' means,
 da/dV. The stencil is consistent with Eq. (15)'s trapezoid: with node weights
 ½ (V_i+1 − V_i−1) (½ ΔV at the ends) the nodes' dγ/dV sum to γ_n − γ_1 exactly,
 a Stieltjes sum of ∫ w dγ, so no schedule turns for free inside. It is compact: an
-odd–even zigzag of the altitudes (or of a) bends every segment against the next
-and is seen at every node. Its two predecessors were not: session 23's centred
+odd–even zigzag of the altitudes bends every segment against the next and is seen
+at every node (a zigzag of a alone is not: the segments' mean a holds still, and
+only the node's γ̇ = a_i dγ/dV follows a_i). Its two predecessors were not: session 23's centred
 chord of the node angles, (γ_i+1 − γ_i−1) / (V_i+1 − V_i−1), is blind to that mode
 inside, and on free paths the (a, q) optimiser zigzagged q between 76 and 93 kPa
 on MAX-1B's map (11 nodes, ends free) with turns it did not pay for; the
@@ -56,6 +57,7 @@ from hyperascent.trajectory._optimize_path import Path
 
 __all__ = ["ConstantQTurns", "PathTurns", "free_path_slope", "path_turn_rate", "segment_angles",
            "tangential_factor", "turn_stencil"]
+
 
 def segment_angles(speed, altitude, acceleration) -> tuple[np.ndarray, np.ndarray]:
     """(Γ_j [rad], ∂Γ_j/∂a_j = ∂Γ_j/∂a_j+1 [s^2/m]) of the segments between the nodes.
