@@ -42,8 +42,8 @@ from hyperascent.trajectory._free_gravity import gravity_factor, level_slope
 from hyperascent.trajectory._optimize_path import Path, _density_log_slope, speed_and_altitude
 from hyperascent.trajectory._optimize_problem import Problem
 
-__all__ = ["best_free_start", "finish_free_start", "free_path", "free_problem",
-           "free_schedule"]
+__all__ = ["best_free_start", "best_of_starts", "finish_free_start", "free_path",
+           "free_problem", "free_schedule"]
 
 _Q_STEP = 1e-6  # relative step of the central differences in q
 
@@ -238,24 +238,68 @@ def free_schedule(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angl
         zip(q_low / q_ref, q_high / q_ref, strict=True))
     first = np.concatenate([starts[0][0], np.clip(starts[0][1], q_low, q_high) / q_ref])
     scale = max(float(at(first)["profile"].burnt[-1]), 1e-12) / n
+    def solve(a0, q0):
+        found = minimize(lambda x: at(x)["profile"].burnt[-1] / scale,
+                         np.concatenate([a0, q0 / q_ref]),
+                         jac=lambda x: np.concatenate([at(x)["sens"][-1, :n],
+                                                       at(x)["sens"][-1, n:] * q_ref]) / scale,
+                         method="SLSQP", bounds=bounds,
+                         constraints=[{"type": "ineq", "fun": constraints, "jac": jacobian}],
+                         options={"maxiter": max_iterations, "ftol": 1e-12})
+        return found.x[:n], found.x[n:] * q_ref, bool(found.success), int(found.nit)
+
+    return best_of_starts("SLSQP", starts, q_low, q_high, solve,
+                          lambda a, q: finish_free_start(base, a, q, q_low, q_high, sine))
+
+
+def best_of_starts(solver: str, starts, q_low, q_high, solve, finish,
+                   errors=(ConvergenceError, ValueError), keep_starts: bool = False) -> tuple:
+    """Run a free-altitude solver from each start and return the best result.
+
+    Parameters
+    ----------
+    solver : str
+        The solver's name, for the message.
+    starts : list of (numpy.ndarray, numpy.ndarray)
+        Starting (a [m/s^2], q [Pa]) schedules; q is clipped to [q_low, q_high].
+    q_low, q_high : numpy.ndarray
+        Bounds of q [Pa].
+    solve : callable
+        solve(a0, q0) -> (a, q, success, iterations).
+    finish : callable
+        finish(a, q) -> (violated, fuel [kg], a, q) or None (:func:`finish_free_start`).
+    errors : tuple of type
+        Errors that end one start (the last is reported if none finishes); InputError is
+        a ValueError.
+    keep_starts : bool
+        Also let each start compete as it is (0 iterations, not converged) where it is
+        feasible: a solver may leave a feasible start for infeasible points.
+
+    Returns
+    -------
+    acceleration, dynamic_pressure, converged, message
+        As :func:`best_free_start`.
+    """
     results, failure = [], None
     for a0, q0 in starts:
-        x0 = np.concatenate([a0, np.clip(q0, q_low, q_high) / q_ref])
+        a0 = np.asarray(a0, dtype=float)
+        q0 = np.clip(np.asarray(q0, dtype=float), q_low, q_high)
+        if keep_starts:
+            try:
+                kept = finish(a0, q0)
+            except errors:
+                kept = None
+            if kept is not None and not kept[0]:
+                results.append((*kept, False, 0))
         try:
-            found = minimize(lambda x: at(x)["profile"].burnt[-1] / scale, x0,
-                             jac=lambda x: np.concatenate([at(x)["sens"][-1, :n],
-                                                           at(x)["sens"][-1, n:] * q_ref]) / scale,
-                             method="SLSQP", bounds=bounds,
-                             constraints=[{"type": "ineq", "fun": constraints, "jac": jacobian}],
-                             options={"maxiter": max_iterations, "ftol": 1e-12})
-            finished = finish_free_start(base, found.x[:n], found.x[n:] * q_ref, q_low, q_high,
-                                         sine)
-        except (ConvergenceError, ValueError) as error:  # InputError is a ValueError
+            a, q, success, iterations = solve(a0, q0)
+            finished = finish(a, q)
+        except errors as error:
             failure = error
             continue
         if finished is not None:
-            results.append((*finished, bool(found.success), int(found.nit)))
-    return best_free_start("SLSQP", len(starts), results, failure)
+            results.append((*finished, success, iterations))
+    return best_free_start(solver, len(starts), results, failure)
 
 
 def finish_free_start(base: Problem, acceleration: np.ndarray, dynamic_pressure: np.ndarray,

@@ -37,7 +37,7 @@ import numpy as np
 from hyperascent.errors import ConvergenceError, InputError
 from hyperascent.trajectory._free_gravity import gravity, level_slope
 from hyperascent.trajectory._optimize_free import (
-    best_free_start,
+    best_of_starts,
     finish_free_start,
     free_path,
     free_problem,
@@ -198,24 +198,19 @@ def free_ipopt_schedule(base: Problem, q_low: np.ndarray, q_high: np.ndarray, ma
     a_low, a_high, w_low, w_high = lbx[:n], ubx[:n], lbx[2 * n:], ubx[2 * n:]
     sine = float(np.sin(max_angle))
 
-    results, failure = [], None
-    for a0, q0 in starts:
-        q0 = np.clip(np.asarray(q0, dtype=float), q_low, q_high)
-        a0 = np.clip(np.asarray(a0, dtype=float), a_low, a_high)
-        try:
-            w0 = np.clip(free_problem(base, q0).fuel_profile(a0).burnt / scale, w_low, w_high)
-            found = solver(x0=np.concatenate([a0, q0 / q_ref, w0]), lbx=lbx, ubx=ubx, lbg=lbg,
-                           ubg=ubg)
-            stats = solver.stats()
-            solution = np.asarray(found["x"], dtype=float).ravel()
-            finished = finish_free_start(base, solution[:n], solution[n:2 * n] * q_ref, q_low,
-                                         q_high, sine)
-        except (ConvergenceError, InputError, RuntimeError) as error:
-            failure = error
-            continue
-        if finished is not None:
-            results.append((*finished, bool(stats["success"]), int(stats["iter_count"])))
-    return best_free_start(f"Ipopt (CasADi, {hessian} Hessian)", len(starts), results, failure)
+    def solve(a0, q0):
+        a0 = np.clip(a0, a_low, a_high)
+        w0 = np.clip(free_problem(base, q0).fuel_profile(a0).burnt / scale, w_low, w_high)
+        found = solver(x0=np.concatenate([a0, q0 / q_ref, w0]), lbx=lbx, ubx=ubx, lbg=lbg,
+                       ubg=ubg)
+        stats = solver.stats()
+        solution = np.asarray(found["x"], dtype=float).ravel()
+        return (solution[:n], solution[n:2 * n] * q_ref, bool(stats["success"]),
+                int(stats["iter_count"]))
+
+    return best_of_starts(f"Ipopt (CasADi, {hessian} Hessian)", starts, q_low, q_high, solve,
+                          lambda a, q: finish_free_start(base, a, q, q_low, q_high, sine),
+                          errors=(ConvergenceError, InputError, RuntimeError))
 
 
 def free_nlp(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angle: float,

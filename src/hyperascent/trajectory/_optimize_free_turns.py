@@ -54,8 +54,7 @@ from hyperascent.trajectory._free_gravity import level_slope
 from hyperascent.trajectory._free_normal import MapTurn
 from hyperascent.trajectory._optimize_free import (
     _q_pair,
-    _q_slopes,
-    best_free_start,
+    best_of_starts,
     free_problem,
 )
 from hyperascent.trajectory._optimize_path import speed_and_altitude
@@ -105,21 +104,21 @@ def end_slopes(turns: PathTurns) -> np.ndarray:
     return turns.slope[[0, -1]]
 
 
-def _q_columns(mach, q, a, covered):
-    """(∂ν/∂q, ∂κ/∂q, ∂k/∂q) [1/Pa, 1/Pa, s^2/(m Pa)], column j moving q_j only."""
-    center = _Nodes.at(mach, q)
-    q_up, q_down = _q_pair(q, covered)
-    sides = (_Nodes.at(mach, q_up), _Nodes.at(mach, q_down))
-    n = q.size
+def _q_columns(center: _Nodes, sides: tuple[_Nodes, _Nodes], width, a):
+    """(∂ν/∂q, ∂κ/∂q, ∂k/∂q) [1/Pa, 1/Pa, s^2/(m Pa)], column j moving q_j only.
+
+    ``sides`` are the nodes at q just above and below ``center``'s (:func:`_q_pair`),
+    ``width`` [Pa] their difference.
+    """
+    n = a.size
     d_nu, d_kappa, d_slope = (np.zeros((n, n)) for _ in range(3))
     for j in range(n):
         values = []
         for side in sides:
             turns = center.substituted(side, j).turns()
             values.append((turns.mass_ratio(a), turns.factor, turns.slope))
-        width = q_up[j] - q_down[j]
         d_nu[:, j], d_kappa[:, j], d_slope[:, j] = (
-            (values[0][k] - values[1][k]) / width for k in range(3))
+            (values[0][k] - values[1][k]) / width[j] for k in range(3))
     return d_nu, d_kappa, d_slope
 
 
@@ -146,9 +145,13 @@ class _Iterate:
         profile = self.profile = turning.fuel_profile(a)
         nu, d_nu_a = turning.ratio(a)
         kappa = turning.kappa
-        d_nu_q, d_kappa_q, self.d_slope_q = _q_columns(problem.path.mach, q, a, covered)
-        speed_slope, self.height_slope, _up, _down = _q_slopes(problem.path.mach, q, covered)
-        self.speed_slope = speed_slope
+        mach = problem.path.mach
+        q_up, q_down = _q_pair(q, covered)
+        sides = (_Nodes.at(mach, q_up), _Nodes.at(mach, q_down))
+        width = q_up - q_down
+        speed_slope = self.speed_slope = (sides[0].speed - sides[1].speed) / width
+        self.height_slope = (sides[0].altitude - sides[1].altitude) / width
+        d_nu_q, d_kappa_q, self.d_slope_q = _q_columns(_Nodes.at(mach, q), sides, width, a)
         share = empty_mass / turning.capacity
         f_eq = turning.equivalent_fraction(nu, profile.fraction)
         a_eq = kappa * a / nu
@@ -310,31 +313,19 @@ def free_turning_schedule(base: Problem, empty_mass: float, q_low, q_high, max_a
         if it is None:
             return np.zeros(2 * n)
         return np.concatenate([it.sens[-1, :n], it.sens[-1, n:] * q_ref]) / scale
-    results, failure = [], None
-    for a0, q0 in starts:
-        x0 = np.concatenate([a0, np.clip(q0, q_low, q_high) / q_ref])
-        try:  # the start itself competes: SLSQP may leave a feasible start for worse
-            kept = finish_free_turning(base, empty_mass, a0, q0, q_low, q_high, sine,
-                                       end_sines)
-        except (ConvergenceError, ValueError):
-            kept = None
-        if kept is not None and not kept[0]:
-            results.append((*kept, False, 0))
-        try:
-            found = minimize(objective, x0, jac=gradient, method="SLSQP", bounds=bounds,
-                             constraints=[{"type": "ineq", "fun": inequalities,
-                                           "jac": inequality_jacobian},
-                                          {"type": "ineq", "fun": ends,
-                                           "jac": ends_jacobian}],
-                             options={"maxiter": max_iterations, "ftol": 1e-12})
-            finished = finish_free_turning(base, empty_mass, found.x[:n], found.x[n:] * q_ref,
-                                           q_low, q_high, sine, end_sines)
-        except (ConvergenceError, ValueError) as error:  # InputError is a ValueError
-            failure = error
-            continue
-        if finished is not None:
-            results.append((*finished, bool(found.success), int(found.nit)))
-    return best_free_start("SLSQP on its own turns", len(starts), results, failure)
+    def solve(a0, q0):
+        found = minimize(objective, np.concatenate([a0, q0 / q_ref]), jac=gradient,
+                         method="SLSQP", bounds=bounds,
+                         constraints=[{"type": "ineq", "fun": inequalities,
+                                       "jac": inequality_jacobian},
+                                      {"type": "ineq", "fun": ends, "jac": ends_jacobian}],
+                         options={"maxiter": max_iterations, "ftol": 1e-12})
+        return found.x[:n], found.x[n:] * q_ref, bool(found.success), int(found.nit)
+
+    return best_of_starts(
+        "SLSQP on its own turns", starts, q_low, q_high, solve,
+        lambda a, q: finish_free_turning(base, empty_mass, a, q, q_low, q_high, sine, end_sines),
+        keep_starts=True)
 
 
 def finish_free_turning(base: Problem, empty_mass: float, acceleration, dynamic_pressure,

@@ -55,7 +55,7 @@ from hyperascent.trajectory._free_gravity import gravity, level_slope, node_slop
 from hyperascent.trajectory._free_normal import MapTurn
 from hyperascent.trajectory._optimize_path import Path
 
-__all__ = ["ConstantQTurns", "PathTurns", "free_path_slope", "path_turn_rate", "segment_angles",
+__all__ = ["PathTurns", "free_path_slope", "path_turn_rate", "segment_angles",
            "tangential_factor", "turn_stencil"]
 
 
@@ -266,14 +266,6 @@ class PathTurns:
         jacobian = path_jacobian.copy()
         jacobian[np.diag_indices_from(jacobian)] -= self.factor * derivative
         return nu, jacobian / (value - x * derivative)[:, None]
-
-
-class ConstantQTurns(PathTurns):
-    """:class:`PathTurns` of a constant-q :class:`Path` (k the climb's own, κ = 1)."""
-
-    def __init__(self, path: Path, tolerance: float = 1e-13, max_sweeps: int = 60):
-        climb = MapTurn.at(path.mach, path.speed, path.altitude, path.dynamic_pressure)
-        super().__init__(climb, climb.slope, 1.0, path.altitude, tolerance, max_sweeps)
 
 
 def free_path_slope(speed, altitude, level, climb_slope) -> np.ndarray:

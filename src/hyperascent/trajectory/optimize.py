@@ -50,6 +50,7 @@ from hyperascent.trajectory._optimize_rules import (
     sequential_schedule,
 )
 from hyperascent.trajectory._optimize_turns import TurningProblem, turning_trajectory
+from hyperascent.trajectory._turns import PathTurns
 from hyperascent.trajectory.dynamic_programming import dynamic_programming_schedule
 from hyperascent.trajectory.schedule import Trajectory, build_trajectory
 
@@ -150,8 +151,9 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
         ``"direct"`` (SLSQP), ``"max_acceleration"`` and ``"constant"`` at constant
         q, and ``"direct"`` (SLSQP, with ``climb_gravity``) with free altitude
         (:mod:`~hyperascent.trajectory._optimize_free_turns`: ν also depends on
-        q_i−2..q_i+2, and both ends' flight-path angles are held at the map-turn
-        optimum's); the model needs its ``empty_mass`` (:attr:`Surrogate.empty_mass`).
+        q_i−2..q_i+2, and the ends' flight-path angles are bounded by the own-turn
+        optimum's at the corridor's top q); the model needs its ``empty_mass``
+        (:attr:`Surrogate.empty_mass`).
 
     Returns
     -------
@@ -369,17 +371,16 @@ def _free_own_turn_ascent(base: Problem, empty_mass: float, q_low, q_high, angle
     q_map = np.asarray(mapped.dynamic_pressure, dtype=float)
     top = np.clip(np.full(q_map.size, q_high[1]), q_low, q_high)
     starts, reference = [], None
+    top_problem = free_problem(base, top)
     try:
-        constant = _own_turn_ascent(free_problem(base, top), empty_mass, "direct", None,
-                                    count, seed)
+        constant = _own_turn_ascent(top_problem, empty_mass, "direct", None, count, seed)
     except (InputError, ConvergenceError):  # the top q cannot be flown on its own turns
         constant = None
     else:
         a = np.asarray(constant.acceleration, dtype=float)
-        turns = TurningProblem(free_problem(base, top), empty_mass).turns
         starts.append((a, top))
         reference = (f"the own-turn optimum at q = {q_high[1] / 1e3:g} kPa",
-                     a[[0, -1]] * end_slopes(turns))
+                     a[[0, -1]] * end_slopes(PathTurns.on_path(top_problem.path)))
     levels = (None, q_low[1], 0.5 * (q_low[1] + q_high[1]))
     for level in levels[:max(count - 1, 1)]:
         q = q_map if level is None else np.clip(np.full(q_map.size, level), q_low, q_high)

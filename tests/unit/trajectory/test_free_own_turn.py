@@ -27,7 +27,8 @@ from hyperascent.trajectory._free_gravity import gravity
 from hyperascent.trajectory._optimize_free import free_path
 from hyperascent.trajectory._optimize_free_turns import _Iterate
 from hyperascent.trajectory._optimize_inputs import checked_free
-from hyperascent.trajectory._turns import ConstantQTurns, PathTurns
+from hyperascent.trajectory._optimize_path import constant_dynamic_pressure_path
+from hyperascent.trajectory._turns import PathTurns
 from hyperascent.trajectory.normal_balance import normal_balance
 
 DATA = Path(__file__).resolve().parents[3] / "examples" / "data"
@@ -54,7 +55,9 @@ def test_a_free_path_that_holds_q_turns_as_the_constant_q_path(q, low, rise):
     """κ = 1 and the same ν and ∂ν/∂a exactly: the chord difference s − s_q vanishes."""
     path = free_path(np.linspace(4.5, 7.0, 8), np.full(8, q), gravity=True)
     a = np.linspace(low, low + rise, 8)
-    free, constant = PathTurns.on_path(path), ConstantQTurns(path)
+    held = constant_dynamic_pressure_path(q, 4.5, 7.0, 8, spacing="mach")
+    assert held.acceleration_factor is None  # the constant-q branch of on_path
+    free, constant = PathTurns.on_path(path), PathTurns.on_path(held)
     assert free.factor == pytest.approx(1.0, abs=1e-15)
     for mine, theirs in zip(free.ratio(a), constant.ratio(a), strict=True):
         assert mine == pytest.approx(theirs, rel=1e-13, abs=1e-15)
@@ -141,9 +144,9 @@ def test_free_own_turn_fuel_is_that_of_the_paths_own_forces(interior, fixed):
     q = own.dynamic_pressure
     assert q.min() >= 50e3 * (1 - 1e-12) and q.max() <= 100e3 * (1 + 1e-12)
     segment = np.diff(own.altitude) / np.diff(own.speed)
-    for end in (own.acceleration[:-1], own.acceleration[1:]):
-        assert np.all(np.abs(end * segment) <= np.sin(MAX_ANGLE) * (
-            own.speed[:-1] if end is own.acceleration[:-1] else own.speed[1:]) + 1e-9)
+    for a_end, v_end in ((own.acceleration[:-1], own.speed[:-1]),
+                         (own.acceleration[1:], own.speed[1:])):  # |γ| <= 4° at both ends
+        assert np.all(np.abs(a_end * segment) <= np.sin(MAX_ANGLE) * v_end + 1e-9)
     if fixed:
         assert q[[0, -1]] == pytest.approx(100e3)
     else:

@@ -31,7 +31,7 @@ from hyperascent.trajectory._optimize_path import (
 )
 from hyperascent.trajectory._optimize_turns import TurningProblem
 from hyperascent.trajectory._turn_pricing import Pricing
-from hyperascent.trajectory._turns import ConstantQTurns, path_turn_rate, turn_stencil
+from hyperascent.trajectory._turns import PathTurns, path_turn_rate, turn_stencil
 from hyperascent.trajectory.schedule import build_trajectory
 
 DATA = Path(__file__).resolve().parents[3] / "examples" / "data"
@@ -98,7 +98,7 @@ def test_mass_ratio_is_the_normal_equivalent(wiggle):
     """ν of the kernel equals the analysis fixed point of ``normal_equivalent``."""
     path = constant_dynamic_pressure_path(75e3, 5.0, 9.0, 12)
     a = np.linspace(2.0, 8.0, 12) + 0.5 * np.asarray(wiggle)
-    nu = ConstantQTurns(path).ratio(a)[0]
+    nu = PathTurns.on_path(path).ratio(a)[0]
     gamma = flight_path_angle(path.speed, a, path.dynamic_pressure)
     rate = segment_rate(a, gamma, path.speed, path.altitude)
     expected = normal_equivalent(path.mach, path.speed, path.altitude, path.dynamic_pressure,
@@ -108,7 +108,7 @@ def test_mass_ratio_is_the_normal_equivalent(wiggle):
 
 def test_mass_ratio_jacobian_matches_differences(path):
     a = np.linspace(3.0, 8.6, 26) + 0.4 * np.sin(np.arange(26.0))
-    turns = ConstantQTurns(path)
+    turns = PathTurns.on_path(path)
     nu, jacobian = turns.ratio(a)
     assert 0.9 < nu.min() and nu.max() > 1.05  # it turns both ways
     expected = _differences(lambda x: turns.ratio(x)[0], a)
