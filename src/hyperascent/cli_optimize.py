@@ -100,9 +100,9 @@ def _checked(args) -> dict:
     if args.own_turn and q == "free" and args.no_climb_gravity:
         raise OptimizeCommandError("--own-turn with --no-climb-gravity: the own-turn free path "
                                    "prices its own flight-path angle, and its gravity with it")
-    if args.own_turn and args.solver != "slsqp":
-        raise OptimizeCommandError(f"--own-turn with --solver {args.solver}: the own-turn "
-                                   "direct method runs on slsqp")
+    if args.own_turn and q == "free" and args.solver != "slsqp":
+        raise OptimizeCommandError(f"--own-turn with --q-kpa free and --solver {args.solver}: "
+                                   "the own-turn free path runs on slsqp")
     if args.no_climb_gravity and q != "free":
         raise OptimizeCommandError("--no-climb-gravity: only with --q-kpa free (at a constant "
                                    "q the path climbs as the map's trims did)")
@@ -436,10 +436,11 @@ def add_optimize_parser(subparsers, parser_class=None) -> argparse.ArgumentParse
                         help="price the direct, max_acceleration and constant schedules on "
                              "their own turns inside the solver (the normal balance; the "
                              "direct method's end accelerations held at the map-turn "
-                             "optimum's), --convergence too; the other methods keep the "
-                             "map's turn. With --q-kpa free: the free path and the "
-                             "constant-q rows beside it, its end angles bounded by the "
-                             "map-turn free optimum's")
+                             "optimum's; slsqp, or ipopt at constant q), --convergence too; "
+                             "the other methods keep the map's turn. With --q-kpa free "
+                             "(slsqp): the free path and the constant-q rows beside it, its "
+                             "end angles bounded by the own-turn optimum's at the corridor's "
+                             "top q")
     parser.add_argument("--convergence", metavar="N1,N2,...",
                         help="also optimise the first method at these node counts and print "
                         "the change, the observed order and Richardson's error estimate "

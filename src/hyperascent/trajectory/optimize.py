@@ -50,6 +50,7 @@ from hyperascent.trajectory._optimize_rules import (
     sequential_schedule,
 )
 from hyperascent.trajectory._optimize_turns import TurningProblem, turning_trajectory
+from hyperascent.trajectory._optimize_turns_ipopt import turning_ipopt_schedule
 from hyperascent.trajectory._turns import PathTurns
 from hyperascent.trajectory.dynamic_programming import dynamic_programming_schedule
 from hyperascent.trajectory.schedule import Trajectory, build_trajectory
@@ -148,7 +149,9 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
         (a / ν, ν f + (ν − 1) m_e / C) (the normal balance,
         :func:`~hyperascent.trajectory.normal_balance.normal_balance`; ν depends on
         a_i−1, a_i, a_i+1, with exact gradients), and the envelope there. For
-        ``"direct"`` (SLSQP), ``"max_acceleration"`` and ``"constant"`` at constant
+        ``"direct"`` (SLSQP, or Ipopt on a, u and ν with the normal balance as
+        constraints, :mod:`~hyperascent.trajectory._optimize_turns_ipopt`),
+        ``"max_acceleration"`` and ``"constant"`` at constant
         q, and ``"direct"`` (SLSQP, with ``climb_gravity``) with free altitude
         (:mod:`~hyperascent.trajectory._optimize_free_turns`: ν also depends on
         q_i−2..q_i+2, and the ends' flight-path angles are bounded by the own-turn
@@ -246,7 +249,7 @@ def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fractio
                               nodes, min_acceleration, spacing)
     if own_turn:
         return _own_turn_ascent(problem, float(model.empty_mass), method, acceleration, count,
-                                seed)
+                                seed, solver)
     if method == "dynamic_programming":
         a, message = dynamic_programming_schedule(problem, levels)
         return build_trajectory(problem, a, method=method, converged=True, message=message)
@@ -285,8 +288,9 @@ def _check_own_turn(model, method: str, solver: str, free: bool) -> None:
     if method not in OWN_TURN_METHODS:
         raise InputError("own_turn", True, "False unless method is one of "
                          + ", ".join(repr(m) for m in OWN_TURN_METHODS))
-    if solver != "slsqp":
-        raise InputError("own_turn", True, "False unless solver = 'slsqp'")
+    if free and solver != "slsqp":
+        raise InputError("own_turn", True, "False with dynamic_pressure = 'free' unless "
+                         "solver = 'slsqp'")
     if free and method != "direct":
         raise InputError("own_turn", True, "False with dynamic_pressure = 'free' unless "
                          "method = 'direct'")
@@ -297,7 +301,7 @@ def _check_own_turn(model, method: str, solver: str, free: bool) -> None:
 
 
 def _own_turn_ascent(problem: Problem, empty_mass: float, method: str, acceleration,
-                     count: int, seed: int) -> Trajectory:
+                     count: int, seed: int, solver: str = "slsqp") -> Trajectory:
     """Return the schedule of ``method`` with every node priced on its own turn.
 
     The direct method holds a_1 and a_n, and so the flight-path angles at both ends
@@ -308,7 +312,10 @@ def _own_turn_ascent(problem: Problem, empty_mass: float, method: str, accelerat
     of the pull-up that undoes it cancel). Its starts are the map-turn optimum, the
     own-turn envelope and the constant-q problem's (the sequential optimum, the envelope,
     scaled envelopes, random schedules), each put on the own-turn envelope
-    (:meth:`TurningProblem.project`) before SLSQP.
+    (:meth:`TurningProblem.project`) before the solver: SLSQP with ν eliminated, or
+    Ipopt on the full space of a, the fuel and ν (``solver="ipopt"``,
+    :mod:`~hyperascent.trajectory._optimize_turns_ipopt`; then the map-turn optimum
+    whose ends are held is Ipopt's too).
     """
     turning = TurningProblem(problem, empty_mass)
     envelope = max_acceleration_schedule(problem)
@@ -326,13 +333,20 @@ def _own_turn_ascent(problem: Problem, empty_mass: float, method: str, accelerat
     first = np.where(np.isfinite(first), first, envelope)
     starts = start_schedules(problem, np.maximum(first, problem.min_acceleration), count, seed,
                              [sequential_schedule(problem), envelope])
-    top = turning.project(envelope, np.inf)
-    tangential = direct_schedule(problem, starts)[0]
-    ends = np.minimum(tangential[[0, -1]], top[[0, -1]])
+    tangential = (ipopt_schedule if solver == "ipopt" else direct_schedule)(problem, starts)[0]
+    try:
+        top = turning.project(envelope, np.inf)
+    except ConvergenceError:
+        # on fine grids (MAX-1B at 1001 nodes) the Newton iteration onto the own-turn
+        # envelope from the map's can diverge (ν's fixed point); the map-turn optimum's
+        # own projection below is still a start, and its ends are held
+        top = None
+    ends = tangential[[0, -1]] if top is None else np.minimum(tangential[[0, -1]],
+                                                              top[[0, -1]])
     turning = TurningProblem(problem, empty_mass, end_accelerations=(float(ends[0]),
                                                                      float(ends[1])))
     guesses = []
-    for start in [tangential, top, *starts]:
+    for start in [tangential, *([] if top is None else [top]), *starts]:
         try:
             guesses.append(turning.project(start))
         except (InputError, ConvergenceError):  # a start the own turns cannot fly
@@ -340,7 +354,8 @@ def _own_turn_ascent(problem: Problem, empty_mass: float, method: str, accelerat
     if not guesses:
         raise ConvergenceError("no start of the own-turn direct method lies on its envelope "
                                "(every projection failed)")
-    a, converged, message = direct_schedule(turning, guesses[:count])
+    optimiser = turning_ipopt_schedule if solver == "ipopt" else direct_schedule
+    a, converged, message = optimiser(turning, guesses[:count])
     return turning_trajectory(turning, a, method="direct", converged=converged,
                               message=f"{message}; ends held at a = {ends[0]:.4g}, "
                                       f"{ends[1]:.4g} m/s^2 (the map-turn optimum's, or the "

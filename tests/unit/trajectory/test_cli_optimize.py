@@ -313,6 +313,22 @@ def test_own_turn_rows_are_priced_on_their_own_turns(capsys, tmp_path):
                                                      rel=1e-12)
 
 
+def test_own_turn_direct_row_on_ipopt_is_slsqps(capsys, tmp_path):
+    """``--own-turn --solver ipopt`` at constant q: the full-space own-turn solver gives the
+    SLSQP row's fuel, priced on its own turns (its fuel is its normal balance)."""
+    pytest.importorskip("casadi")
+    ds = closed_form_map()
+    ds.attrs["empty_mass"] = 19300.0
+    path = tmp_path / "with_mass.nc"
+    save_map(ds, path)
+    common = ["--map", str(path), "--nodes", "21", "--method", "direct", "--own-turn"]
+    slsqp = run_json(capsys, *common)["results"][0]
+    ipopt = run_json(capsys, *common, "--solver", "ipopt")["results"][0]
+    assert ipopt["method"] == "direct (own turn)" and "Ipopt" in ipopt["message"]
+    assert ipopt["fuel_used_kg"] == pytest.approx(slsqp["fuel_used_kg"], rel=1e-8)
+    assert ipopt["normal_balance_fuel_kg"] == pytest.approx(ipopt["fuel_used_kg"], rel=1e-8)
+
+
 def test_free_altitude_own_turn_rows(capsys, tmp_path):
     """``--q-kpa free --own-turn``: the free path and the constant-q rows beside it are all
     priced on their own turns (each fuel is its normal balance), and say so. The map is the
@@ -338,7 +354,8 @@ def test_free_altitude_own_turn_rows(capsys, tmp_path):
 @pytest.mark.parametrize(("args", "words"), [
     (["--q-kpa", "free", "--own-turn", "--no-climb-gravity"],
      "--own-turn with --no-climb-gravity"),
-    (["--own-turn", "--solver", "ipopt"], "--own-turn with --solver ipopt"),
+    (["--q-kpa", "free", "--own-turn", "--solver", "ipopt"],
+     "--own-turn with --q-kpa free and --solver ipopt"),
 ])
 def test_bad_own_turn_options_are_named(args, words, capsys, tmp_path):
     status = cli.main(["optimize", "--map", str(tmp_path / "none.nc"), *args])
