@@ -433,11 +433,12 @@ def add_optimize_parser(subparsers, parser_class=None) -> argparse.ArgumentParse
                              "the constant-q acceleration with the same thrust on the path's "
                              "own flight-path angle, a + g (sin gamma - sin gamma_q)")
     parser.add_argument("--own-turn", action="store_true",
-                        help="price the direct, max_acceleration and constant schedules on "
+                        help="price the direct, max_acceleration, constant and "
+                             "dynamic_programming schedules on "
                              "their own turns inside the solver (the normal balance; the "
                              "direct method's end accelerations held at the map-turn "
                              "optimum's; slsqp, or ipopt at constant q), --convergence too; "
-                             "the other methods keep the map's turn. With --q-kpa free "
+                             "sequential keeps the map's turn. With --q-kpa free "
                              "(slsqp): the free path and the constant-q rows beside it, its "
                              "end angles bounded by the own-turn optimum's at the corridor's "
                              "top q")

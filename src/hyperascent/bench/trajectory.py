@@ -183,6 +183,25 @@ def run_trajectory_benchmarks(repeats: int = 3, nodes: int = 50) -> list[dict]:
                             f"first): Mach 7 -> 13, n = {nodes}", **timing,
                     "per_second": 1.0 / timing["median"],
                     "fuel_used": float(trajectories["own_turn"].fuel_used)})
+    if "ipopt" in solvers:
+        def solve_own_turn_ipopt():
+            trajectories["own_turn", "ipopt"] = optimize_ascent(
+                turning, 7.0, 13.0, 100e3, method="direct", nodes=200, own_turn=True,
+                solver="ipopt")
+        timing = time_call(solve_own_turn_ipopt, repeats=1, warmup=0)
+        results.append({"name": "optimize_ascent direct on its own turns, Ipopt (full space, "
+                                "the map-turn Ipopt optimum first): Mach 7 -> 13, n = 200",
+                        **timing, "per_second": 1.0 / timing["median"],
+                        "fuel_used": float(trajectories["own_turn", "ipopt"].fuel_used)})
+
+    def solve_own_turn_grid():
+        trajectories["own_turn", "dp"] = optimize_ascent(
+            turning, 7.0, 13.0, 100e3, method="dynamic_programming", nodes=26, own_turn=True)
+    timing = time_call(solve_own_turn_grid, repeats=1, warmup=0)
+    results.append({"name": "optimize_ascent dynamic programming on its own turns (21 levels, "
+                            "3 refined windows): Mach 7 -> 13, n = 26",
+                    **timing, "per_second": 1.0 / timing["median"],
+                    "fuel_used": float(trajectories["own_turn", "dp"].fuel_used)})
     own_multi_q = Surrogate.from_map(closed_form_map(
         mach=np.linspace(7.0, 13.0, 13), acceleration=np.arange(0.0, 7.0),
         fuel_fraction=np.linspace(0.0, 1.0, 11), dynamic_pressure=(50e3, 75e3, 100e3)),

@@ -248,6 +248,59 @@ class PathTurns:
         raise ConvergenceError(f"the mass ratio ν did not settle to {self.tolerance:g} "
                                f"in {self.max_sweeps} sweeps")
 
+    def node_ratio(self, node: int, previous, current, following) -> np.ndarray:
+        """ν at one node for many (a_i−1, a_i, a_i+1) at once [-], NaN where there is none.
+
+        The same P and fixed point as :meth:`mass_ratio`, node ``node``'s row of the
+        stencil alone, on arrays that broadcast together (a grid of the three
+        accelerations, :mod:`~hyperascent.trajectory._dynamic_programming_turns`).
+
+        Parameters
+        ----------
+        node : int
+            The node i, 0 <= i < n.
+        previous, current, following : array_like or None
+            a_i−1, a_i and a_i+1 [m/s^2], > 0; ``previous`` is None at the first node
+            and ``following`` at the last.
+
+        Returns
+        -------
+        numpy.ndarray
+            ν, NaN where the turn needs negative lift (P <= 0), |sin γ| >= 1 somewhere,
+            or ν's fixed point leaves every constant-q climb or does not settle.
+        """
+        i, n = int(node), self.speed.size
+        v, h = self.speed, self.altitude
+        a = np.asarray(current, dtype=float)
+        with np.errstate(invalid="ignore"):
+            gamma = np.arcsin(a * self.slope[i])
+
+            def segment(j, other):
+                chord = (h[j + 1] - h[j]) / (v[j + 1] - v[j])
+                return np.arcsin(0.5 * (a + np.asarray(other, dtype=float)) * chord
+                                 / (0.5 * (v[j + 1] + v[j])))
+
+            later = gamma if following is None else segment(i, following)
+            earlier = gamma if previous is None else segment(i - 1, previous)
+            width = 0.5 * (v[min(i + 1, n - 1)] - v[max(i - 1, 0)])
+            path_value = (v[i] * a * (later - earlier) / width
+                          + self.climb.cosine[i] * np.cos(gamma) + self.climb.constant[i])
+        climb, kappa = self.climb, self.factor[i]
+        valid = np.isfinite(path_value) & (path_value > 0.0)
+        path_value = np.where(valid, path_value, np.nan)
+        nu = np.ones(np.broadcast(path_value, a).shape)
+        for _ in range(self.max_sweeps):
+            x = kappa * a / nu
+            with np.errstate(invalid="ignore"):
+                c = np.sqrt(1.0 - (x * climb.slope[i]) ** 2)
+            normal = v[i] * climb.turn[i] * x**2 / c + climb.cosine[i] * c + climb.constant[i]
+            new = path_value / normal
+            change = np.abs(new - nu)
+            nu = new
+            if not np.any(change > self.tolerance):  # NaN entries stay NaN and do not count
+                return nu
+        return np.where(change <= self.tolerance, nu, np.nan)
+
     def ratio(self, acceleration) -> tuple[np.ndarray, np.ndarray]:
         """Return (ν [-], ∂ν_i/∂a_j [s^2/m]) of a schedule ``acceleration`` [m/s^2].
 

@@ -32,6 +32,9 @@ from threadpoolctl import threadpool_limits
 
 from hyperascent.constants import STANDARD_GRAVITY
 from hyperascent.errors import ConvergenceError, InputError, require_in_range
+from hyperascent.trajectory._dynamic_programming_turns import (
+    turning_dynamic_programming_schedule,
+)
 from hyperascent.trajectory._free_dynamic_programming import (
     free_dynamic_programming_schedule,
     free_seed,
@@ -118,7 +121,9 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
     levels : int, optional
         Acceleration levels of ``method="dynamic_programming"`` [-], >= 2; default
         81 at constant q, 21 with free altitude (whose states are these times
-        ``dynamic_pressure_levels``).
+        ``dynamic_pressure_levels``) and 21 (>= 5) on the own turns (per node, whose
+        states are pairs of levels, then three refined windows,
+        :mod:`~hyperascent.trajectory._dynamic_programming_turns`).
     dynamic_pressure_levels : int
         Dynamic pressures per node of ``method="dynamic_programming"`` with free
         altitude [-], >= 2, evenly spaced in ``dynamic_pressure_bounds``.
@@ -151,8 +156,9 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
         a_i−1, a_i, a_i+1, with exact gradients), and the envelope there. For
         ``"direct"`` (SLSQP, or Ipopt on a, u and ν with the normal balance as
         constraints, :mod:`~hyperascent.trajectory._optimize_turns_ipopt`),
-        ``"max_acceleration"`` and ``"constant"`` at constant
-        q, and ``"direct"`` (SLSQP, with ``climb_gravity``) with free altitude
+        ``"max_acceleration"``, ``"constant"`` and ``"dynamic_programming"`` (over
+        pairs of neighbours' levels) at constant q, and ``"direct"`` (SLSQP, with
+        ``climb_gravity``) with free altitude
         (:mod:`~hyperascent.trajectory._optimize_free_turns`: ν also depends on
         q_i−2..q_i+2, and the ends' flight-path angles are bounded by the own-turn
         optimum's at the corridor's top q); the model needs its ``empty_mass``
@@ -216,7 +222,10 @@ def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fractio
     elif acceleration is not None:
         raise InputError("acceleration", acceleration, "None unless method = 'constant'")
     count = checked_count("starts", starts, 1)
-    levels = checked_count("levels", (21 if free else 81) if levels is None else levels, 2)
+    default_levels = 21 if free or (own_turn is True and method == "dynamic_programming") \
+        else 81
+    levels = checked_count("levels", default_levels if levels is None else levels,
+                           5 if own_turn is True and method == "dynamic_programming" else 2)
     if own_turn:
         _check_own_turn(model, method, solver, free)
     if free:
@@ -249,7 +258,7 @@ def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fractio
                               nodes, min_acceleration, spacing)
     if own_turn:
         return _own_turn_ascent(problem, float(model.empty_mass), method, acceleration, count,
-                                seed, solver)
+                                seed, solver, levels)
     if method == "dynamic_programming":
         a, message = dynamic_programming_schedule(problem, levels)
         return build_trajectory(problem, a, method=method, converged=True, message=message)
@@ -280,7 +289,7 @@ def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fractio
 
 
 #: The methods that price the nodes on the schedule's own turn (``own_turn=True``).
-OWN_TURN_METHODS = ("direct", "max_acceleration", "constant")
+OWN_TURN_METHODS = ("direct", "max_acceleration", "constant", "dynamic_programming")
 
 
 def _check_own_turn(model, method: str, solver: str, free: bool) -> None:
@@ -300,8 +309,36 @@ def _check_own_turn(model, method: str, solver: str, free: bool) -> None:
                          f"(its empty_mass is {empty}; Surrogate.from_map(empty_mass=...))")
 
 
+def _own_turn_dynamic_programming(turning: TurningProblem, envelope, levels: int
+                                  ) -> Trajectory:
+    """Run the own-turn dynamic programme with the direct method's end rule.
+
+    a_1 and a_n are held at the map-turn dynamic programme's optimum's (the map-turn
+    global optimum, no start needed), or at the own-turn envelope's where lower; the
+    own-turn envelope schedule is one more level at every node.
+    """
+    problem = turning.problem
+    mapped = dynamic_programming_schedule(problem, 81)[0]
+    try:
+        top = turning.project(envelope, np.inf)
+    except ConvergenceError:  # as in _own_turn_ascent
+        top = None
+    ends = mapped[[0, -1]] if top is None else np.minimum(mapped[[0, -1]], top[[0, -1]])
+    turning = TurningProblem(problem, turning.empty_mass,
+                             end_accelerations=(float(ends[0]), float(ends[1])))
+    if top is not None:
+        top = np.asarray(top, dtype=float).copy()
+        top[[0, -1]] = ends
+    a, message = turning_dynamic_programming_schedule(turning, levels, envelope=top)
+    return turning_trajectory(turning, a, method="dynamic_programming", converged=True,
+                              message=f"{message}; ends held at a = {ends[0]:.4g}, "
+                                      f"{ends[1]:.4g} m/s^2 (the map-turn dynamic programme's, "
+                                      f"or the own-turn envelope's where lower)")
+
+
 def _own_turn_ascent(problem: Problem, empty_mass: float, method: str, acceleration,
-                     count: int, seed: int, solver: str = "slsqp") -> Trajectory:
+                     count: int, seed: int, solver: str = "slsqp", levels: int = 21
+                     ) -> Trajectory:
     """Return the schedule of ``method`` with every node priced on its own turn.
 
     The direct method holds a_1 and a_n, and so the flight-path angles at both ends
@@ -319,6 +356,8 @@ def _own_turn_ascent(problem: Problem, empty_mass: float, method: str, accelerat
     """
     turning = TurningProblem(problem, empty_mass)
     envelope = max_acceleration_schedule(problem)
+    if method == "dynamic_programming":
+        return _own_turn_dynamic_programming(turning, envelope, levels)
     if method == "max_acceleration":
         a = turning.project(envelope, np.inf)
         return turning_trajectory(turning, a, method=method, converged=True,

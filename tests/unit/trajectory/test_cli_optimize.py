@@ -288,8 +288,8 @@ def test_a_map_with_its_empty_mass_prices_every_schedule_with_its_turns(capsys, 
 
 
 def test_own_turn_rows_are_priced_on_their_own_turns(capsys, tmp_path):
-    """``--own-turn``: the direct, max_acceleration and constant rows come from the own-turn
-    solver (their fuel is their normal balance); sequential and dynamic programming keep
+    """``--own-turn``: the direct, max_acceleration, constant and dynamic-programming rows
+    come from the own-turn solvers (their fuel is their normal balance); sequential keeps
     the map's turn, and the rows say which is which."""
     ds = closed_form_map()
     ds.attrs["empty_mass"] = 19300.0
@@ -298,7 +298,7 @@ def test_own_turn_rows_are_priced_on_their_own_turns(capsys, tmp_path):
     payload = run_json(capsys, "--map", str(path), "--nodes", "21", "--own-turn")
     rows = {row["method"]: row for row in payload["results"]}
     assert {"direct (own turn)", "max_acceleration (own turn)", "sequential",
-            "constant a = 2 m/s^2 (own turn)"} <= set(rows)
+            "dynamic_programming (own turn)", "constant a = 2 m/s^2 (own turn)"} <= set(rows)
     for name, row in rows.items():
         if name.endswith("(own turn)"):
             assert row["normal_balance_fuel_kg"] == pytest.approx(row["fuel_used_kg"],
