@@ -11,16 +11,14 @@ optimisation of the path's own forces.
 from __future__ import annotations
 
 import itertools
-from pathlib import Path
 
 import numpy as np
 import pytest
-from _force_only_map import force_only_map, interior_flow
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hyperascent.errors import ConvergenceError, InputError
-from hyperascent.trajectory import Surrogate, normal_balance, optimize_ascent
+from hyperascent.trajectory import normal_balance, optimize_ascent
 from hyperascent.trajectory._dynamic_programming_turns import (
     _least_fuel_on,
     turning_dynamic_programming_schedule,
@@ -31,21 +29,7 @@ from hyperascent.trajectory._optimize_path import constant_dynamic_pressure_path
 from hyperascent.trajectory._optimize_turns import TurningProblem
 from hyperascent.trajectory._turns import PathTurns
 
-DATA = Path(__file__).resolve().parents[3] / "examples" / "data"
-EMPTY = 19300.0
-
-
-@pytest.fixture(scope="module")
-def interior():
-    return force_only_map(interior_flow, np.linspace(7.0, 9.0, 9), np.arange(6.0),
-                          np.linspace(0.0, 1.0, 5), (50e3, 100e3), empty_mass=EMPTY)
-
-
-@pytest.fixture(scope="module")
-def max1b():
-    from hyperascent.maps import load_map
-
-    return Surrogate.from_map(load_map(DATA / "max1b_refined_q50-100_mach4.5-7.nc"))
+EMPTY = 19300.0  # the force-only vehicle's empty mass [kg] (conftest.interior)
 
 
 @settings(max_examples=30, deadline=None)

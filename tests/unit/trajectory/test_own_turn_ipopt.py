@@ -9,36 +9,20 @@ against the synthetic vehicle's true fuel here.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
-from _force_only_map import force_only_map, interior_flow, path_fuel
+from _force_only_map import interior_flow, path_fuel
 
 from hyperascent.errors import InputError
 from hyperascent.flight.constant_q import flight_path_angle
-from hyperascent.trajectory import Surrogate, normal_balance, optimize_ascent
+from hyperascent.trajectory import normal_balance, optimize_ascent
 from hyperascent.trajectory._optimize_inputs import checked_problem
 from hyperascent.trajectory._optimize_turns import TurningProblem
 from hyperascent.trajectory._optimize_turns_ipopt import turning_ipopt_schedule
 
 pytest.importorskip("casadi")
 
-DATA = Path(__file__).resolve().parents[3] / "examples" / "data"
-EMPTY = 19300.0
-
-
-@pytest.fixture(scope="module")
-def interior():
-    return force_only_map(interior_flow, np.linspace(7.0, 9.0, 9), np.arange(6.0),
-                          np.linspace(0.0, 1.0, 5), (50e3, 100e3), empty_mass=EMPTY)
-
-
-@pytest.fixture(scope="module")
-def max1b():
-    from hyperascent.maps import load_map
-
-    return Surrogate.from_map(load_map(DATA / "max1b_refined_q50-100_mach4.5-7.nc"))
+EMPTY = 19300.0  # the force-only vehicle's empty mass [kg] (conftest.interior)
 
 
 @pytest.mark.parametrize("hessian", ["limited-memory", "exact"])
