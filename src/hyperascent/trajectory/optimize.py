@@ -222,10 +222,9 @@ def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fractio
     elif acceleration is not None:
         raise InputError("acceleration", acceleration, "None unless method = 'constant'")
     count = checked_count("starts", starts, 1)
-    default_levels = 21 if free or (own_turn is True and method == "dynamic_programming") \
-        else 81
-    levels = checked_count("levels", default_levels if levels is None else levels,
-                           5 if own_turn is True and method == "dynamic_programming" else 2)
+    own_grid = bool(own_turn) and method == "dynamic_programming"
+    levels = checked_count("levels", (21 if free or own_grid else 81) if levels is None
+                           else levels, 5 if own_grid else 2)
     if own_turn:
         _check_own_turn(model, method, solver, free)
     if free:
@@ -318,7 +317,7 @@ def _own_turn_dynamic_programming(turning: TurningProblem, envelope, levels: int
     own-turn envelope schedule is one more level at every node.
     """
     problem = turning.problem
-    mapped = dynamic_programming_schedule(problem, 81)[0]
+    mapped = dynamic_programming_schedule(problem, 81)[0]  # the constant-q default levels
     try:
         top = turning.project(envelope, np.inf)
     except ConvergenceError:  # as in _own_turn_ascent

@@ -130,7 +130,11 @@ def test_max1b_own_turn_dynamic_programme_at_three_dynamic_pressures(max1b, q, m
     assert grid.acceleration == pytest.approx(direct.acceleration, abs=0.005)
 
 
-def test_own_turn_dynamic_programme_needs_five_levels(interior):
+def test_own_turn_dynamic_programme_levels(interior):
+    """21 levels a node by default (also for a NumPy True), at least 5."""
+    grid = optimize_ascent(interior, 7.0, 8.0, 100e3, 0.5, "dynamic_programming", nodes=5,
+                           spacing="mach", own_turn=np.True_)
+    assert grid.own_turn and "x 21 levels" in grid.message
     with pytest.raises(InputError) as error:
         optimize_ascent(interior, 7.0, 9.0, 100e3, 0.5, "dynamic_programming", nodes=5,
                         own_turn=True, levels=3)
