@@ -89,3 +89,40 @@ def test_own_turn_optimum_priced_on_trims_instead_of_the_extension(surrogates):
     balance = normal_balance(with_layer, three)
     assert balance.fuel_fraction.max() < 0.7
     assert abs(with_layer.fuel_used / extended.fuel_used - 1.0) < 3e-4
+
+
+@pytest.mark.slow
+def test_the_vehicles_fuel_is_convex_in_its_turn_where_the_fit_is_not(surrogates):
+    """The full MAX-1B at Mach 5.5, a = 4 m/s², f = 0.45, 100 kPa, on its constant-q γ,
+    trimmed on turns whose mass ratio ν is 0.85, 1 and 1.15 (the tangential force held, the
+    lift scaled): its fuel flow is convex in ν, as induced and trim drag are in the lift
+    (measured 8.6915, 8.8993, 9.1419 kg/s: second difference +0.034 kg/s; on five ν from
+    0.85 to 1.15 every second difference is positive). The 0.3–0.5 fit priced at the
+    equivalent points is concave there (−0.005 to −0.002 kg/s on the same five ν), which is
+    what lets fine-grid own-turn optima alternate their turns (about 2 minutes)."""
+    from hyperascent.flight.trim import trim
+    from hyperascent.trajectory._free_normal import MapTurn
+    from hyperascent.trajectory._optimize_path import speed_and_altitude
+    from hyperascent.vehicle import load_vehicle
+
+    mach, a, f, q = 5.5, 4.0, 0.45, 100e3
+    speed, altitude = speed_and_altitude(q, mach)
+    climb = MapTurn.at(np.array([mach]), np.array([speed]), np.array([altitude]), q)
+    gamma = float(climb.angle(np.array([a]))[0])
+    vehicle, start, flows = load_vehicle("max1b"), None, []
+    for nu in (1.0, 0.85, 1.15):
+        normal = nu * float(climb.normal(np.array([a / nu]))[0][0])
+        rate = (normal - float(climb.free_fall(np.array([gamma]))[0])) / speed
+        result = trim(vehicle, mach, q, a, f, flight_path_angle=gamma, flight_path_rate=rate,
+                      initial=start)
+        assert result.converged
+        start = result if start is None else start
+        flows.append(float(result.fuel_mass_flow))
+    middle, low, high = flows
+    assert low + high - 2.0 * middle == pytest.approx(0.034, abs=0.01)
+    two, _three = surrogates
+    pricing = Pricing(two, 1.0, EMPTY)
+    share = EMPTY / two.fuel_capacity
+    fit = [float(pricing.flow(mach, a / nu, nu * f + (nu - 1.0) * share, q))
+           for nu in (1.0, 0.85, 1.15)]
+    assert fit[1] + fit[2] - 2.0 * fit[0] < 0.0
