@@ -175,8 +175,11 @@ def simulate(vehicle, trajectory, *, trim_function: Callable | None = None,
         Trim on the schedule's own turn (default): γ̇ = a dγ/dV of its
         flight-path angles (:func:`numpy.gradient`, second order at the nodes; the
         segment's chord at its midpoint). ``normal_balance`` and
-        ``optimize_ascent(own_turn=True)`` price the nodes with the centred chord:
-        the same inside on nodes evenly spaced in speed, first order at the ends.
+        ``optimize_ascent(own_turn=True)`` price the nodes with the compact stencil
+        of the segments' angles (:func:`~hyperascent.trajectory._turns.turn_stencil`):
+        the two agree to second order in the node spacing where the path is smooth
+        (at a corner of a free path, where it meets a q bound, they spread its turn
+        differently; docs/models/trajectory.md).
         A schedule whose a changes turns even at constant q
         (sin γ = a (dh/dV)_q / V), and its lift is drag the engine must
         overcome. False: the map's turn, Eq. (12) at constant a, as

@@ -199,3 +199,51 @@ def test_max1b_free_own_turn_with_fixed_ends_keeps_the_top_q(max1b):
     assert balance.covered.all()
     assert balance.fuel_used == pytest.approx(own.fuel_used, rel=1e-9)
     assert 0.9 < balance.mass_ratio.min() and balance.mass_ratio.max() < 1.08
+
+
+def _force_trim(vehicle, *, mach, dynamic_pressure, acceleration, fuel_fraction, initial=None,
+                flight_path_angle=None, flight_path_rate=None, **options):
+    """The force-only vehicle 'trimmed' on a path: its fuel flow from its own F_t and F_n."""
+    from types import SimpleNamespace
+
+    from _force_only_map import CAPACITY
+
+    from hyperascent.flight.constant_q import flight_path_angle as constant_q_angle
+    from hyperascent.trajectory._free_normal import free_fall_normal
+    from hyperascent.trajectory._optimize_path import speed_and_altitude
+
+    speed, altitude = speed_and_altitude(dynamic_pressure, mach)
+    gamma = (float(constant_q_angle(speed, acceleration, dynamic_pressure))
+             if flight_path_angle is None else flight_path_angle)
+    mass = EMPTY + fuel_fraction * CAPACITY
+    force_t = mass * (acceleration + float(gravity(altitude)) * math.sin(gamma))
+    force_n = mass * (speed * flight_path_rate + float(free_fall_normal(mach, altitude, gamma)))
+    return SimpleNamespace(converged=True, reason="converged",
+                           fuel_mass_flow=float(interior_flow(force_t, force_n, mass)))
+
+
+def test_free_own_turn_optimum_flown_in_time(interior):
+    """``simulate`` flies the own-turn free optima in time, each sample on the path's own γ
+    and γ̇ (numpy.gradient of its γ, Simpson in time), against the solver's pricing (the
+    compact stencil, the trapezoid in speed). B (ends at 100 kPa) converges to it at second
+    order: −1.1e-4, −2.8e-5 and −7.2e-6 at 6, 11 and 21 nodes. A (ends free) comes within
+    −1.3e-3, +3.7e-4 and +4.5e-4: its corner, where the path meets the 100 kPa bound, is a
+    turn that the two stencils spread differently however fine the nodes."""
+    from types import SimpleNamespace
+
+    from _force_only_map import CAPACITY
+
+    from hyperascent.trajectory.simulate import simulate
+
+    vehicle = SimpleNamespace(mass_properties=lambda f: SimpleNamespace(fuel_mass=f * CAPACITY))
+    gaps = []
+    for nodes in (6, 11):
+        b = optimize_ascent(interior, 7.0, 9.0, "free", 0.5, nodes=nodes, starts=4,
+                            own_turn=True, dynamic_pressure_start=100e3,
+                            dynamic_pressure_end=100e3)
+        gaps.append(simulate(vehicle, b, trim_function=_force_trim).fuel_used / b.fuel_used - 1)
+    assert abs(gaps[0]) < 2e-4 and abs(gaps[1]) < abs(gaps[0]) / 3.0
+    a = optimize_ascent(interior, 7.0, 9.0, "free", 0.5, nodes=11, starts=4, own_turn=True)
+    assert np.ptp(a.dynamic_pressure) > 40e3  # the path A shape: a climb through the corridor
+    flown = simulate(vehicle, a, trim_function=_force_trim)
+    assert flown.fuel_used / a.fuel_used - 1.0 == pytest.approx(3.7e-4, abs=2e-4)
