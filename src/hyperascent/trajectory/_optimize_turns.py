@@ -46,7 +46,16 @@ from hyperascent.trajectory._turns import PathTurns
 from hyperascent.trajectory.fuel import node_fuel_history
 from hyperascent.trajectory.schedule import trajectory_on_path
 
-__all__ = ["TurningProblem", "forward_sensitivity", "turning_trajectory"]
+__all__ = ["CONCAVITY_TOLERANCE", "LIFT_STEP", "TurningProblem", "forward_sensitivity",
+           "turning_trajectory"]
+
+#: Relative step of a node's normal force for the concavity check of its fit [-].
+LIFT_STEP = 0.05
+#: A node's fit counts as concave in the lift when the second difference of its fuel flow
+#: over the normal force P (1 ± ``LIFT_STEP``) is below −this × its flow [-]: it keeps the
+#: fit error of a vehicle whose flow is linear in the lift (the force-only one) from
+#: counting.
+CONCAVITY_TOLERANCE = 1e-6
 
 
 @dataclass
@@ -367,6 +376,25 @@ class TurningProblem:
                                     self.kappa * a / nu)
 
 
+def _concave_nodes(turning: TurningProblem, a, nu, history) -> int:
+    """How many nodes' fit is concave in the lift (:meth:`Pricing.lift_curvature`).
+
+    The three ratios are those of the node's normal force P (1 − 5 %), P and P (1 + 5 %)
+    at its own tangential force; a node whose turn cannot be moved so (a ratio that does
+    not settle) does not count.
+    """
+    path_value = turning.turns.path_normal(a)[0]
+    try:
+        low, high = (turning.turns.mass_ratio(a, path_value * (1.0 + sign * LIFT_STEP))
+                     for sign in (-1.0, 1.0))
+    except (InputError, ConvergenceError):
+        return 0
+    curvature = turning.pricing.lift_curvature(turning.path.mach, turning.kappa * a,
+                                               (low, nu, high), history.fuel_fraction,
+                                               turning.path.dynamic_pressure)
+    return int(np.count_nonzero(curvature < -CONCAVITY_TOLERANCE * history.fuel_mass_flow))
+
+
 def forward_sensitivity(alpha, gamma, steps, step_terms=None) -> np.ndarray:
     """S = ∂u/∂x of Eq. (15)'s trapezoid u_i = u_i−1 + ½ ΔV_i−1 (r_i−1 + r_i), exactly.
 
@@ -438,6 +466,11 @@ def turning_trajectory(turning: TurningProblem, acceleration, *, method: str, co
     f_eq = turning.equivalent_fraction(nu, history.fuel_fraction)
     covered = turning.pricing.covered(f_eq, kappa * a / nu)
     message = f"{message}; own turns: ν {nu.min():.4f}–{nu.max():.4f}"
+    concave = _concave_nodes(turning, a, nu, history)
+    if concave:
+        message += (f"; the fit's fuel flow is concave in the lift at {concave} of {a.size} "
+                    f"nodes, where the vehicle's is convex: alternating turns are priced low "
+                    f"there (docs/models/trajectory.md)")
     if not covered.all():
         converged = False
         message += (f"; {int(np.count_nonzero(~covered))} nodes priced past the map's reach "

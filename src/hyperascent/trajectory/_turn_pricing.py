@@ -162,6 +162,44 @@ class Pricing:
             d_f = d_f + np.where(past_f == 0.0, mixed * past_a, 0.0)
         return d_a, d_f
 
+    def lift_curvature(self, mach, acceleration, ratios, fraction, dynamic_pressure
+                       ) -> np.ndarray:
+        """Second difference of the fuel flow along the lift at fixed tangential force [kg/s].
+
+        g(ν) = mdot(a / ν, ν f + (ν − 1) m_e / C) is the flow of a node of tangential
+        acceleration a (κ a on a free path) priced at the mass ratio ν; the result is
+        g(ν_−) − 2 g(ν) + g(ν_+) for the three ratios given, which should be those of
+        three equal steps of the node's normal force (:meth:`PathTurns.mass_ratio` of
+        P (1 ± δ)). Induced and trim drag grow with the lift's square, so the
+        vehicle's is positive (trims of MAX-1B, docs/models/trajectory.md); a negative
+        one is the fit's, and there turns that alternate are priced below a smooth
+        schedule.
+
+        Parameters
+        ----------
+        mach, acceleration, fraction, dynamic_pressure : array_like
+            M [-], the node's κ a [m/s^2], f [-] and q [Pa].
+        ratios : tuple of array_like
+            (ν_−, ν, ν_+) [-].
+
+        Returns
+        -------
+        numpy.ndarray
+            The second difference [kg/s]; NaN without ``empty_mass``.
+        """
+        if self.empty_mass is None or not math.isfinite(self.capacity):
+            return np.full(np.shape(acceleration), np.nan)
+        share = self.empty_mass / self.capacity
+        a, f = (np.asarray(v, dtype=float) for v in (acceleration, fraction))
+
+        def flow(nu):
+            nu = np.asarray(nu, dtype=float)
+            return np.asarray(self.flow(mach, a / nu, nu * f + (nu - 1.0) * share,
+                                        dynamic_pressure), dtype=float)
+
+        low, middle, high = ratios
+        return flow(low) - 2.0 * flow(middle) + flow(high)
+
     def _mixed(self, mach, a, f, q, along: str) -> np.ndarray:
         """∂²mdot/∂a∂f by a central difference of the gradient along one axis, within it."""
         if along == "acceleration":

@@ -126,3 +126,22 @@ def test_the_vehicles_fuel_is_convex_in_its_turn_where_the_fit_is_not(surrogates
     fit = [float(pricing.flow(mach, a / nu, nu * f + (nu - 1.0) * share, q))
            for nu in (1.0, 0.85, 1.15)]
     assert fit[1] + fit[2] - 2.0 * fit[0] < 0.0
+
+
+def test_own_turn_trajectories_say_where_the_fit_is_concave_in_the_lift(surrogates, interior):
+    """The own-turn message counts the nodes whose fit is concave in the normal force at fixed
+    tangential force (steps of ±5 %): none on the force-only vehicle, whose flow is linear in
+    it; 23 of 26 on MAX-1B's 0.3–0.5 map at 100 kPa and 8 of 26 on the 0.3–0.7 map
+    (measured), where the vehicle's trims are convex."""
+    plain = optimize_ascent(interior, 7.0, 9.0, 100e3, 0.5, nodes=9, spacing="mach",
+                            own_turn=True, starts=2)
+    assert "concave" not in plain.message
+    two, three = surrogates
+    counts = []
+    for model in (two, three):
+        own = optimize_ascent(model, 4.5, 7.0, 100e3, 0.5, nodes=26, own_turn=True,
+                              solver="ipopt", starts=4)
+        words = own.message.split("concave in the lift at ")[1].split(" of ")
+        counts.append(int(words[0]))
+        assert words[1].startswith("26 nodes")
+    assert counts[0] >= 20 and 4 <= counts[1] <= 12
