@@ -379,9 +379,9 @@ class TurningProblem:
 def _concave_nodes(turning: TurningProblem, a, nu, history) -> int:
     """How many nodes' fit is concave in the lift (:meth:`Pricing.lift_curvature`).
 
-    The three ratios are those of the node's normal force P (1 − 5 %), P and P (1 + 5 %)
-    at its own tangential force; a node whose turn cannot be moved so (a ratio that does
-    not settle) does not count.
+    The three ratios are those of the node's normal force P (1 ∓ ``LIFT_STEP``) and P
+    at its own tangential force. If some node's turn cannot be moved so (a ratio that
+    does not settle, or a lift that turns negative), no node is counted.
     """
     path_value = turning.turns.path_normal(a)[0]
     try:
