@@ -80,7 +80,6 @@ def _node_rates(turning: TurningProblem, i: int, a, nu, burnt_before, rate_befor
     a, nu, burnt_before, rate_before = (np.broadcast_to(v, shape)
                                         for v in (a, nu, burnt_before, rate_before))
     x = turning.kappa[i] * a / nu
-    share = turning.empty_mass / turning.capacity
     candidate = (np.isfinite(nu) & (x <= pricing.a_high + pricing.a_reach)
                  & (turning.equivalent_fraction(nu, problem.fuel_fraction_start)
                     >= pricing.low)
@@ -94,7 +93,7 @@ def _node_rates(turning: TurningProblem, i: int, a, nu, burnt_before, rate_befor
     step = 0.0 if i == 0 else problem.steps[i - 1]
 
     def rate_at(u):
-        f_eq = nu * problem.fraction(u) + (nu - 1.0) * share
+        f_eq = turning.equivalent_fraction(nu, problem.fraction(u))
         return np.asarray(pricing.flow(mach, x, f_eq, q), dtype=float) / a
 
     burnt = before + rate_in * step
@@ -107,7 +106,7 @@ def _node_rates(turning: TurningProblem, i: int, a, nu, burnt_before, rate_befor
     else:
         raise ConvergenceError(f"the fuel at node {i} did not settle in 100 sweeps")
     rate = rate_at(burnt)
-    f_eq = nu * problem.fraction(burnt) + (nu - 1.0) * share
+    f_eq = turning.equivalent_fraction(nu, problem.fraction(burnt))
     top = np.asarray(pricing.envelope(mach, f_eq, q), dtype=float)
     ok = ((top - x >= 0.0) & (f_eq >= pricing.low) & (f_eq <= pricing.high + pricing.reach)
           & np.isfinite(rate))
@@ -115,8 +114,8 @@ def _node_rates(turning: TurningProblem, i: int, a, nu, burnt_before, rate_befor
     return burnt_all, rate_all, feasible
 
 
-def _least_fuel_on(turning: TurningProblem, grid: list[np.ndarray]) -> tuple[np.ndarray, int]:
-    """Return the least-fuel schedule over per-node levels ``grid`` and how many chose their top.
+def _least_fuel_on(turning: TurningProblem, grid: list[np.ndarray]) -> np.ndarray:
+    """Return the least-fuel schedule over per-node levels ``grid`` [m/s^2].
 
     Raises
     ------
@@ -160,9 +159,12 @@ def _least_fuel_on(turning: TurningProblem, grid: list[np.ndarray]) -> tuple[np.
     index[n - 1], index[n - 2] = j, h
     for i in range(n - 2, 0, -1):
         index[i - 1] = parents[i - 1][index[i], index[i + 1]]
-    schedule = np.array([grid[i][index[i]] for i in range(n)])
-    at_top = sum(int(index[i] == grid[i].size - 1) for i in range(n) if grid[i].size > 1)
-    return schedule, at_top
+    return np.array([grid[i][index[i]] for i in range(n)])
+
+
+def _spacings(grid: list[np.ndarray]) -> list[float]:
+    """Each node's level spacing [m/s^2] (0 for a held end)."""
+    return [float(g[1] - g[0]) if g.size > 1 else 0.0 for g in grid]
 
 
 def _with_envelope(grid: list[np.ndarray], envelope) -> list[np.ndarray]:
@@ -220,21 +222,21 @@ def turning_dynamic_programming_schedule(turning: TurningProblem, levels: int,
         envelope = np.asarray(envelope, dtype=float)
     low = [g[0] for g in grid]
     high = [g[-1] for g in grid]
-    spacing = [float(g[1] - g[0]) if g.size > 1 else 0.0 for g in grid]
-    schedule, at_top = _least_fuel_on(turning, _with_envelope(grid, envelope))
+    spacing = _spacings(grid)
+    schedule = _least_fuel_on(turning, _with_envelope(grid, envelope))
     global_spacing = max(spacing)
     for _ in range(refinements):
         grid = [g if g.size == 1 else np.linspace(max(lo, a - 2.0 * d), min(hi, a + 2.0 * d),
                                                   levels)
                 for g, lo, hi, a, d in zip(grid, low, high, schedule, spacing, strict=True)]
-        spacing = [float(g[1] - g[0]) if g.size > 1 else 0.0 for g in grid]
-        schedule, _ = _least_fuel_on(turning, _with_envelope(grid, envelope))
+        spacing = _spacings(grid)
+        schedule = _least_fuel_on(turning, _with_envelope(grid, envelope))
     at_top = sum(int(g.size > 1 and a >= hi * (1.0 - 1e-12))
                  for g, a, hi in zip(grid, schedule, high, strict=True))
     message = (f"forward dynamic programming on the own turns over {len(grid)} nodes x "
                f"{levels} levels (states: pairs of neighbours' levels), global spacing up to "
                f"{global_spacing:.4g} m/s^2, then {refinements} refined windows to "
-               f"{max(spacing):.3g} m/s^2; least fuel kept per (node, pair)")
+               f"{max(spacing):.3g} m/s^2; the least fuel committed kept per (node, pair)")
     if at_top:
         message += f"; {at_top} nodes at the top of the global range"
     return schedule, message

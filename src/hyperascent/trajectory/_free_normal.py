@@ -184,12 +184,30 @@ class MapTurn:
         """n_0 = A cos γ + B [m/s^2] at γ ``angle`` [rad]."""
         return self.cosine * np.cos(angle) + self.constant
 
+    def node(self, index: int) -> MapTurn:
+        """Return node ``index``'s climb alone (scalars that broadcast with any a)."""
+        return MapTurn(*(np.asarray(getattr(self, name))[index]
+                         for name in ("speed", "slope", "turn", "cosine", "constant")))
+
+    def normal_value(self, acceleration) -> np.ndarray:
+        """Q(a) = V γ̇_q(a) + n_0(γ_q(a)) [m/s^2], NaN where |a k| >= 1 (no such climb)."""
+        x = np.asarray(acceleration, dtype=float)
+        with np.errstate(invalid="ignore"):
+            c = np.sqrt(1.0 - (x * self.slope) ** 2)
+        return self.speed * self.turn * x**2 / c + self.cosine * c + self.constant
+
     def normal(self, acceleration) -> tuple[np.ndarray, np.ndarray]:
-        """(Q(a) = V γ̇_q(a) + n_0(γ_q(a)) [m/s^2], dQ/da [-]): F_n / m of the map's trim."""
+        """(Q(a) = V γ̇_q(a) + n_0(γ_q(a)) [m/s^2], dQ/da [-]): F_n / m of the map's trim.
+
+        Raises
+        ------
+        InputError
+            If |a k| >= 1 (no such climb).
+        """
         x = np.asarray(acceleration, dtype=float)
         c = np.cos(self.angle(x))
         k2 = self.slope**2
-        value = self.speed * self.turn * x**2 / c + self.cosine * c + self.constant
+        value = self.normal_value(x)
         derivative = (self.speed * self.turn * (2.0 * x / c + x**3 * k2 / c**3)
                       - self.cosine * x * k2 / c)
         return value, derivative

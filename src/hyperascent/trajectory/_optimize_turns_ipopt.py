@@ -37,7 +37,12 @@ import numpy as np
 
 from hyperascent.errors import ConvergenceError, InputError
 from hyperascent.trajectory._optimize_direct import best_of_starts
-from hyperascent.trajectory._optimize_ipopt import callback_class, casadi_module, second_partials
+from hyperascent.trajectory._optimize_ipopt import (
+    callback_class,
+    casadi_module,
+    central_difference,
+    second_partials,
+)
 from hyperascent.trajectory._optimize_turns import TurningProblem
 
 __all__ = ["turning_ipopt_schedule"]
@@ -90,7 +95,8 @@ class _EquivalentPoint:
 
     def envelope_second(self, x, f):
         """[0, 0, 0, ∂²a_max/∂f'²] [m/s^2]: a central difference of the slope."""
-        curvature = second_partials(self.envelope_partials, [x, f], self.limits)[3]
+        curvature = central_difference(lambda v: self.envelope_partials(x, v)[1:], f,
+                                       *self.limits[1])[0]
         zero = np.zeros_like(curvature)
         return [zero, zero, zero, curvature]
 
@@ -175,7 +181,9 @@ def turning_ipopt_schedule(turning: TurningProblem, starts: list[np.ndarray],
         raise InputError("solver", "ipopt", "'slsqp' on a free-altitude path's own turns")
     ca = casadi_module()
     n = turning.path.size
-    (flow, *_f), (envelope, *_e) = _node_callbacks(ca, turning)
+    # the partials' and Hessians' callbacks stay referenced while the solver lives
+    (flow, *_flow_derivatives), (envelope, *_envelope_derivatives) = _node_callbacks(ca,
+                                                                                      turning)
     pricing, capacity = turning.pricing, turning.capacity
     f_start, share = turning.fuel_fraction_start, turning.empty_mass / capacity
     scale = max(float(turning.fuel_profile(starts[0]).burnt[-1]), 1e-12)

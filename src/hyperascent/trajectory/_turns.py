@@ -272,6 +272,7 @@ class PathTurns:
         i, n = int(node), self.speed.size
         v, h = self.speed, self.altitude
         a = np.asarray(current, dtype=float)
+        climb, kappa = self.climb.node(i), self.factor[i]
         with np.errstate(invalid="ignore"):
             gamma = np.arcsin(a * self.slope[i])
 
@@ -283,18 +284,12 @@ class PathTurns:
             later = gamma if following is None else segment(i, following)
             earlier = gamma if previous is None else segment(i - 1, previous)
             width = 0.5 * (v[min(i + 1, n - 1)] - v[max(i - 1, 0)])
-            path_value = (v[i] * a * (later - earlier) / width
-                          + self.climb.cosine[i] * np.cos(gamma) + self.climb.constant[i])
-        climb, kappa = self.climb, self.factor[i]
+            path_value = v[i] * a * (later - earlier) / width + climb.free_fall(gamma)
         valid = np.isfinite(path_value) & (path_value > 0.0)
         path_value = np.where(valid, path_value, np.nan)
         nu = np.ones(np.broadcast(path_value, a).shape)
         for _ in range(self.max_sweeps):
-            x = kappa * a / nu
-            with np.errstate(invalid="ignore"):
-                c = np.sqrt(1.0 - (x * climb.slope[i]) ** 2)
-            normal = v[i] * climb.turn[i] * x**2 / c + climb.cosine[i] * c + climb.constant[i]
-            new = path_value / normal
+            new = path_value / climb.normal_value(kappa * a / nu)
             change = np.abs(new - nu)
             nu = new
             if not np.any(change > self.tolerance):  # NaN entries stay NaN and do not count

@@ -308,25 +308,37 @@ def _check_own_turn(model, method: str, solver: str, free: bool) -> None:
                          f"(its empty_mass is {empty}; Surrogate.from_map(empty_mass=...))")
 
 
-def _own_turn_dynamic_programming(turning: TurningProblem, envelope, levels: int
+def _held_ends(problem: Problem, empty_mass: float, envelope, reference
+               ) -> tuple[TurningProblem, np.ndarray | None]:
+    """Return the own-turn problem with a_1 and a_n held, and the own-turn envelope schedule.
+
+    The ends are ``reference``'s (a map-turn optimum), or the own-turn envelope's where
+    lower. On fine grids (MAX-1B at 1001 nodes) the Newton iteration onto the own-turn
+    envelope from the map's ``envelope`` can diverge (ν's fixed point); then the
+    reference's ends are held and the envelope schedule is None.
+    """
+    try:
+        top = TurningProblem(problem, empty_mass).project(envelope, np.inf)
+    except ConvergenceError:
+        top = None
+    ends = reference[[0, -1]] if top is None else np.minimum(reference[[0, -1]], top[[0, -1]])
+    return TurningProblem(problem, empty_mass,
+                          end_accelerations=(float(ends[0]), float(ends[1]))), top
+
+
+def _own_turn_dynamic_programming(problem: Problem, empty_mass: float, envelope, levels: int
                                   ) -> Trajectory:
     """Run the own-turn dynamic programme with the direct method's end rule.
 
     a_1 and a_n are held at the map-turn dynamic programme's optimum's (the map-turn
     global optimum, no start needed), or at the own-turn envelope's where lower; the
-    own-turn envelope schedule is one more level at every node.
+    own-turn envelope schedule, its ends the held ones, is one more level at every node.
     """
-    problem = turning.problem
     mapped = dynamic_programming_schedule(problem, 81)[0]  # the constant-q default levels
-    try:
-        top = turning.project(envelope, np.inf)
-    except ConvergenceError:  # as in _own_turn_ascent
-        top = None
-    ends = mapped[[0, -1]] if top is None else np.minimum(mapped[[0, -1]], top[[0, -1]])
-    turning = TurningProblem(problem, turning.empty_mass,
-                             end_accelerations=(float(ends[0]), float(ends[1])))
+    turning, top = _held_ends(problem, empty_mass, envelope, mapped)
+    ends = turning.end_accelerations
     if top is not None:
-        top = np.asarray(top, dtype=float).copy()
+        top = np.array(top, dtype=float)
         top[[0, -1]] = ends
     a, message = turning_dynamic_programming_schedule(turning, levels, envelope=top)
     return turning_trajectory(turning, a, method="dynamic_programming", converged=True,
@@ -353,10 +365,10 @@ def _own_turn_ascent(problem: Problem, empty_mass: float, method: str, accelerat
     :mod:`~hyperascent.trajectory._optimize_turns_ipopt`; then the map-turn optimum
     whose ends are held is Ipopt's too).
     """
-    turning = TurningProblem(problem, empty_mass)
     envelope = max_acceleration_schedule(problem)
     if method == "dynamic_programming":
-        return _own_turn_dynamic_programming(turning, envelope, levels)
+        return _own_turn_dynamic_programming(problem, empty_mass, envelope, levels)
+    turning = TurningProblem(problem, empty_mass)
     if method == "max_acceleration":
         a = turning.project(envelope, np.inf)
         return turning_trajectory(turning, a, method=method, converged=True,
@@ -372,17 +384,8 @@ def _own_turn_ascent(problem: Problem, empty_mass: float, method: str, accelerat
     starts = start_schedules(problem, np.maximum(first, problem.min_acceleration), count, seed,
                              [sequential_schedule(problem), envelope])
     tangential = (ipopt_schedule if solver == "ipopt" else direct_schedule)(problem, starts)[0]
-    try:
-        top = turning.project(envelope, np.inf)
-    except ConvergenceError:
-        # on fine grids (MAX-1B at 1001 nodes) the Newton iteration onto the own-turn
-        # envelope from the map's can diverge (ν's fixed point); the map-turn optimum's
-        # own projection below is still a start, and its ends are held
-        top = None
-    ends = tangential[[0, -1]] if top is None else np.minimum(tangential[[0, -1]],
-                                                              top[[0, -1]])
-    turning = TurningProblem(problem, empty_mass, end_accelerations=(float(ends[0]),
-                                                                     float(ends[1])))
+    turning, top = _held_ends(problem, empty_mass, envelope, tangential)
+    ends = turning.end_accelerations
     guesses = []
     for start in [tangential, *([] if top is None else [top]), *starts]:
         try:

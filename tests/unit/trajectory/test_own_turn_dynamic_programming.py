@@ -67,7 +67,7 @@ def test_dynamic_programme_equals_brute_force_over_its_levels(interior, window):
     else:
         grid = [g if g.size == 1 else np.linspace(*window, 7)
                 for g in turning_levels(turning, 6)]
-        found = _least_fuel_on(turning, grid)[0]
+        found = _least_fuel_on(turning, grid)
     best, best_a = np.inf, None
     for middle in itertools.product(*grid[1:-1]):
         a = np.array([grid[0][0], *middle, grid[-1][0]])
