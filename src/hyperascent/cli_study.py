@@ -86,6 +86,15 @@ def _study(args):
     return study
 
 
+def _programme_text(row: dict) -> str:
+    """Return the own-turn dynamic programme's fuel and its gap to the own-turn direct optimum."""
+    fuel, direct = row["dynamic_programming_fuel_used_kg"], row["fuel_used_kg"]
+    if fuel is None:
+        return f"not flown: {row['dynamic_programming_message']}"
+    return f"{fuel:10.1f}" + (f"  ({fuel - direct:+.2g} kg against the direct optimum: the "
+                              f"global check)" if direct is not None else "")
+
+
 def _format(result: dict) -> str:
     pressures = ", ".join(f"{q / 1e3:g}" for q in result["dynamic_pressures_Pa"])
     lines = [f"{result['study_name']}: {result['study_title']}",
@@ -120,6 +129,10 @@ def _format(result: dict) -> str:
                  if fuel is not None else f"not flown: {row['message']}")
         lines.append(f"{row['dynamic_pressure_Pa'] / 1e3:8g} {row['fuel_fraction_start']:6.0%}  "
                      f"{'direct, on its own turns':30s} {shown}")
+        if "dynamic_programming_fuel_used_kg" in row:
+            lines.append(f"{row['dynamic_pressure_Pa'] / 1e3:8g} "
+                         f"{row['fuel_fraction_start']:6.0%}  "
+                         f"{'dynamic programming, own turns':30s} {_programme_text(row)}")
     best = result["best"]
     if best:
         lines.append(f"least fuel at a constant q: {best['fuel_used_kg']:.1f} kg at q = "

@@ -226,7 +226,10 @@ def _own_turn_rows(surrogate, grid: StudyGrid, runs) -> list[dict]:
     """Return the direct optimum at each q priced on its own turns inside the solver.
 
     ``optimize_ascent(own_turn=True)`` (the normal balance in the solver), beside the
-    map-turn direct optimum of ``runs``; empty if the surrogate has no empty mass.
+    map-turn direct optimum of ``runs``, and the own-turn dynamic programme on the same
+    nodes as its global check (``method="dynamic_programming", own_turn=True``: no
+    starting point, so a direct optimum that is only local shows as a programme below
+    it by more than its levels' resolution); empty if the surrogate has no empty mass.
     """
     from hyperascent.trajectory.optimize import optimize_ascent
 
@@ -238,14 +241,25 @@ def _own_turn_rows(surrogate, grid: StudyGrid, runs) -> list[dict]:
                       and run.dynamic_pressure == q and run.trajectory is not None), None)
         row = {"dynamic_pressure_Pa": float(q), "fuel_fraction_start": float(start),
                "map_turn_fuel_used_kg": plain}
+        common = {"nodes": grid.nodes, "spacing": grid.spacing, "own_turn": True}
         try:
             own = optimize_ascent(surrogate, grid.mach[0], grid.mach[-1], float(q), start,
-                                  nodes=grid.nodes, spacing=grid.spacing, own_turn=True)
+                                  **common)
         except HyperAscentError as error:
-            rows.append({**row, "fuel_used_kg": None, "message": str(error)})
-            continue
-        rows.append({**row, "fuel_used_kg": float(own.fuel_used),
-                     "converged": bool(own.converged), "message": own.message})
+            row.update(fuel_used_kg=None, message=str(error))
+        else:
+            row.update(fuel_used_kg=float(own.fuel_used), converged=bool(own.converged),
+                       message=own.message)
+        try:
+            programme = optimize_ascent(surrogate, grid.mach[0], grid.mach[-1], float(q),
+                                        start, method="dynamic_programming", **common)
+        except HyperAscentError as error:
+            row.update(dynamic_programming_fuel_used_kg=None,
+                       dynamic_programming_message=str(error))
+        else:
+            row.update(dynamic_programming_fuel_used_kg=float(programme.fuel_used),
+                       dynamic_programming_message=programme.message)
+        rows.append(row)
     return rows
 
 

@@ -44,6 +44,13 @@ from hyperascent.trajectory._optimize_turns import TurningProblem
 
 __all__ = ["turning_dynamic_programming_schedule", "turning_levels"]
 
+#: Relative margin by which an equivalent point may lie past the envelope and stay
+#: feasible [-]: the residual to which :meth:`TurningProblem.project` puts the own-turn
+#: envelope schedule, one of the levels, on the envelope (1e-12 relative). Its round-off
+#: put κ a / ν at 3.0000000000000004 against an envelope of 3 on a map whose every line
+#: trims to its top, and no path could leave the ends held there.
+ENVELOPE_TOLERANCE = 1e-12
+
 
 def turning_levels(turning: TurningProblem, count: int, headroom: float = 0.1
                    ) -> list[np.ndarray]:
@@ -108,8 +115,8 @@ def _node_rates(turning: TurningProblem, i: int, a, nu, burnt_before, rate_befor
     rate = rate_at(burnt)
     f_eq = turning.equivalent_fraction(nu, problem.fraction(burnt))
     top = np.asarray(pricing.envelope(mach, f_eq, q), dtype=float)
-    ok = ((top - x >= 0.0) & (f_eq >= pricing.low) & (f_eq <= pricing.high + pricing.reach)
-          & np.isfinite(rate))
+    ok = ((top - x >= -ENVELOPE_TOLERANCE * np.abs(top)) & (f_eq >= pricing.low)
+          & (f_eq <= pricing.high + pricing.reach) & np.isfinite(rate))
     burnt_all[candidate], rate_all[candidate], feasible[candidate] = burnt, rate, ok
     return burnt_all, rate_all, feasible
 

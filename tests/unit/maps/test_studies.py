@@ -207,6 +207,7 @@ def test_study_json_from_the_command_line(tmp_path, capsys, monkeypatch):
     assert math.isfinite(payload["best"]["fuel_used_kg"])
     assert [row["dynamic_pressure_Pa"] for row in payload["own_turn"]] == [80e3, 100e3]
     assert out.count("direct, on its own turns") == 2 and "over the map's turn" in out
+    assert out.count("dynamic programming, own turns") == 2 and "the global check" in out
 
 
 def test_the_list_and_a_wrong_name(capsys):
@@ -267,3 +268,18 @@ def test_each_q_has_its_direct_optimum_on_its_own_turns(study):
         assert row["map_turn_fuel_used_kg"] == direct[row["dynamic_pressure_Pa"]]
         assert row["fuel_used_kg"] is not None, row["message"]
         assert row["fuel_used_kg"] == pytest.approx(row["map_turn_fuel_used_kg"], rel=0.05)
+
+
+def test_each_own_turn_optimum_has_its_dynamic_programme_as_global_check(study):
+    """The own-turn dynamic programme on the same nodes needs no start: it lies above the
+    own-turn direct optimum by no more than its levels' resolution and never below it (a
+    direct optimum that is only local would show as a programme below it). Every line of
+    the toy map trims to its top, so both ride the envelope at the acceleration axis's
+    top, where the programme's envelope level lies on it only to round-off (it found no
+    feasible path before ENVELOPE_TOLERANCE)."""
+    _, result = study
+    for row in result["own_turn"]:
+        programme, direct = row["dynamic_programming_fuel_used_kg"], row["fuel_used_kg"]
+        assert programme is not None, row["dynamic_programming_message"]
+        assert direct - 1e-7 * direct <= programme <= direct * (1.0 + 1e-4), row
+        assert "fuel committed" in row["dynamic_programming_message"]

@@ -109,7 +109,9 @@ def test_max1b_own_turn_dynamic_programme_finds_the_direct_optimum(max1b):
     grid = optimize_ascent(max1b, 4.5, 7.0, 100e3, 0.5, "dynamic_programming", nodes=11,
                            own_turn=True)
     assert grid.own_turn and grid.method == "dynamic_programming"
-    assert 0.0 <= grid.fuel_used / direct.fuel_used - 1.0 < 1e-4
+    # never below it but for the envelope's tolerance (ENVELOPE_TOLERANCE, 1e-12 of a;
+    # measured: 1.0e-11 below, both on the own-turn envelope at every inner node)
+    assert -1e-9 <= grid.fuel_used / direct.fuel_used - 1.0 < 1e-4
     assert grid.acceleration == pytest.approx(direct.acceleration, abs=0.01)
     balance = normal_balance(grid, max1b)
     assert balance.covered.all()
@@ -117,16 +119,18 @@ def test_max1b_own_turn_dynamic_programme_finds_the_direct_optimum(max1b):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("q", "measured"), [(100e3, 1.5e-5), (70e3, 4.2e-5), (50e3, 5.0e-5)])
+@pytest.mark.parametrize(("q", "measured"), [(100e3, 0.0), (70e3, 7.7e-6), (50e3, 0.0)])
 def test_max1b_own_turn_dynamic_programme_at_three_dynamic_pressures(max1b, q, measured):
-    """26 nodes: the programme burns 1.5e-5, 4.2e-5 and 5.0e-5 more than the own-turn direct
-    optimum at 100, 70 and 50 kPa (0.03–0.13 kg; schedules within 0.0027 m/s^2; 19–25 s
-    each on the two-core host)."""
+    """26 nodes: at 100 and 50 kPa the programme's schedule is the own-turn direct optimum,
+    the own-turn envelope schedule (fuel equal to 1e-15, schedules to 4e-13 m/s^2); at 70
+    kPa it burns 7.7e-6 more (0.016 kg, schedules within 0.0024 m/s^2). 17–22 s each on
+    the two-core host. (Before ENVELOPE_TOLERANCE the envelope level failed at some nodes
+    by round-off: 1.5e-5, 4.2e-5 and 5.0e-5 more.)"""
     direct = optimize_ascent(max1b, 4.5, 7.0, q, 0.5, nodes=26, own_turn=True)
     grid = optimize_ascent(max1b, 4.5, 7.0, q, 0.5, "dynamic_programming", nodes=26,
                            own_turn=True)
     gap = grid.fuel_used / direct.fuel_used - 1.0
-    assert 0.0 <= gap < 2.0 * measured
+    assert -1e-9 <= gap < max(2.0 * measured, 1e-9)
     assert grid.acceleration == pytest.approx(direct.acceleration, abs=0.005)
 
 
