@@ -332,13 +332,16 @@ def _optimise(surrogate, grid: StudyGrid) -> tuple[list, dict]:
         free["B"] = run_fixed_ends(surrogate, mach=mach, fuel_fraction_start=start,
                                    nodes=grid.nodes, bounds=grid.free_altitude_bounds)
         if math.isfinite(getattr(surrogate, "empty_mass", math.nan)):  # on their own turns
+            # each started from its map-turn path above, not solved again
             own_a, _, message = run_free_altitude(
                 surrogate, mach=mach, fuel_fraction_start=start, nodes=grid.nodes,
-                bounds=grid.free_altitude_bounds, constant=False, own_turn=True)
+                bounds=grid.free_altitude_bounds, constant=False, own_turn=True,
+                map_turn_optimum=free["A"][0])
             free["A (own turn)"] = (own_a, message)
             free["B (own turn)"] = run_fixed_ends(
                 surrogate, mach=mach, fuel_fraction_start=start, nodes=grid.nodes,
-                bounds=grid.free_altitude_bounds, own_turn=True)
+                bounds=grid.free_altitude_bounds, own_turn=True,
+                map_turn_optimum=free["B"][0])
     return runs, free
 
 

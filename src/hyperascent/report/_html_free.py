@@ -29,7 +29,7 @@ def run_free_altitude(surrogate, *, mach, fuel_fraction_start: float, nodes: int
                       bounds=FREE_BOUNDS, dynamic_pressure_start: float | None = None,
                       dynamic_pressure_end: float | None = None, constant: bool = True,
                       solver: str = "slsqp", starts: int = 8, climb_gravity: bool = True,
-                      own_turn: bool = False):
+                      own_turn: bool = False, map_turn_optimum=None):
     """Return (free path or None, constant-q direct runs, message) of a study.
 
     Parameters
@@ -59,6 +59,10 @@ def run_free_altitude(surrogate, *, mach, fuel_fraction_start: float, nodes: int
     own_turn : bool
         Price every run, constant q and free, on its own turns (``own_turn`` of
         :func:`~hyperascent.trajectory.optimize.optimize_ascent`; the labels say so).
+    map_turn_optimum : Trajectory, optional
+        With ``own_turn``: the free path of the same arguments without it, reused as
+        the own-turn problem's map-turn start instead of solved again
+        (``map_turn_optimum`` of :func:`~hyperascent.trajectory.optimize.optimize_ascent`).
 
     Returns
     -------
@@ -102,14 +106,14 @@ def run_free_altitude(surrogate, *, mach, fuel_fraction_start: float, nodes: int
                                      dynamic_pressure_start=dynamic_pressure_start,
                                      dynamic_pressure_end=dynamic_pressure_end, solver=solver,
                                      starts=starts, climb_gravity=climb_gravity,
-                                     own_turn=own_turn)
+                                     own_turn=own_turn, map_turn_optimum=map_turn_optimum)
     except HyperAscentError as error:
         return None, runs, f"The free-altitude optimiser could not fly this ascent: {error}"
     return trajectory, runs, ""
 
 
 def run_fixed_ends(surrogate, *, mach, fuel_fraction_start: float, nodes: int,
-                   bounds=FREE_BOUNDS, own_turn: bool = False):
+                   bounds=FREE_BOUNDS, own_turn: bool = False, map_turn_optimum=None):
     """Return (free path with q at the top bound at both ends, or None; message).
 
     The paper's trajectory B (§IV.D, Fig. 19): a and q free at every inner
@@ -130,6 +134,9 @@ def run_fixed_ends(surrogate, *, mach, fuel_fraction_start: float, nodes: int,
         (lowest, highest) q of the path [Pa]; default :data:`FREE_BOUNDS`.
     own_turn : bool
         Price it on its own turns (:func:`run_free_altitude`).
+    map_turn_optimum : Trajectory, optional
+        With ``own_turn``: this function's path without it, reused
+        (:func:`run_free_altitude`).
 
     Returns
     -------
@@ -141,7 +148,7 @@ def run_fixed_ends(surrogate, *, mach, fuel_fraction_start: float, nodes: int,
     trajectory, _, message = run_free_altitude(
         surrogate, mach=mach, fuel_fraction_start=fuel_fraction_start, nodes=nodes,
         bounds=bounds, dynamic_pressure_start=high, dynamic_pressure_end=high,
-        constant=False, own_turn=own_turn)
+        constant=False, own_turn=own_turn, map_turn_optimum=map_turn_optimum)
     return trajectory, message
 
 

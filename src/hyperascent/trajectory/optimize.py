@@ -76,7 +76,8 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
                     dynamic_pressure_end: float | None = None,
                     max_flight_path_angle: float = np.radians(4.0),
                     solver: str = "slsqp", dynamic_pressure_levels: int = 11,
-                    climb_gravity: bool = True, own_turn: bool = False) -> Trajectory:
+                    climb_gravity: bool = True, own_turn: bool = False,
+                    map_turn_optimum: Trajectory | None = None) -> Trajectory:
     """Acceleration schedule from ``mach_start`` to ``mach_end`` at constant dynamic pressure.
 
     Parameters
@@ -163,6 +164,13 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
         q_i−2..q_i+2, and the ends' flight-path angles are bounded by the own-turn
         optimum's at the corridor's top q); the model needs its ``empty_mass``
         (:attr:`Surrogate.empty_mass`).
+    map_turn_optimum : Trajectory, optional
+        With ``own_turn`` and free altitude: the map-turn free optimum of the same
+        arguments (``optimize_ascent`` with ``own_turn=False``, ``method="direct"``),
+        used instead of computing it again (the own-turn problem starts from it and
+        bounds nothing by it). Checked: a free-altitude, map-turn, direct trajectory
+        on the same Mach nodes and fuel at the start, its q within the bounds (and on
+        the fixed ends). A study that runs both saves the map-turn solve.
 
     Returns
     -------
@@ -196,15 +204,19 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
                                 min_acceleration, spacing, seed, levels,
                                 dynamic_pressure_bounds, dynamic_pressure_start,
                                 dynamic_pressure_end, max_flight_path_angle, solver,
-                                dynamic_pressure_levels, climb_gravity, own_turn)
+                                dynamic_pressure_levels, climb_gravity, own_turn,
+                                map_turn_optimum)
 
 
 def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fraction_start, method,
                      nodes, acceleration, starts, min_acceleration, spacing, seed, levels,
                      dynamic_pressure_bounds, dynamic_pressure_start, dynamic_pressure_end,
                      max_flight_path_angle, solver, dynamic_pressure_levels,
-                     climb_gravity=True, own_turn=False) -> Trajectory:
+                     climb_gravity=True, own_turn=False, map_turn_optimum=None) -> Trajectory:
     """:func:`optimize_ascent` without the BLAS thread limit (same arguments, in order)."""
+    if map_turn_optimum is not None and not (own_turn and isinstance(dynamic_pressure, str)):
+        raise InputError("map_turn_optimum", "a Trajectory", "None unless own_turn = True and "
+                         "dynamic_pressure = 'free'")
     if not isinstance(own_turn, bool | np.bool_):
         raise InputError("own_turn", own_turn, "True or False")
     if method not in METHODS:
@@ -239,8 +251,10 @@ def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fractio
             raise InputError("climb_gravity", climb_gravity, "True or False")
         problem = replace(problem, climb_gravity=bool(climb_gravity))
         if own_turn:
+            if map_turn_optimum is not None:
+                _check_map_turn_optimum(map_turn_optimum, problem, q_low, q_high)
             return _free_own_turn_ascent(problem, float(model.empty_mass), q_low, q_high,
-                                         angle, count, seed)
+                                         angle, count, seed, map_turn_optimum)
         if method == "dynamic_programming":
             pressures = checked_count("dynamic_pressure_levels", dynamic_pressure_levels, 2)
             a, q, message = free_dynamic_programming_schedule(problem, q_low, q_high, angle,
@@ -403,8 +417,34 @@ def _own_turn_ascent(problem: Problem, empty_mass: float, method: str, accelerat
                                       f"own-turn envelope's where lower)")
 
 
+def _check_map_turn_optimum(mapped, problem: Problem, q_low, q_high) -> None:
+    """Refuse a ``map_turn_optimum`` that is not the map-turn free optimum of ``problem``."""
+    if not isinstance(mapped, Trajectory):
+        raise InputError("map_turn_optimum", type(mapped).__name__, "a Trajectory")
+    if mapped.own_turn or mapped.method != "direct":
+        raise InputError("map_turn_optimum", f"a {mapped.method} trajectory"
+                         + (" on its own turns" if mapped.own_turn else ""),
+                         "the map-turn direct optimum (own_turn=False, method='direct')")
+    mach = np.asarray(mapped.mach, dtype=float)
+    if mach.shape != problem.path.mach.shape or not np.allclose(mach, problem.path.mach,
+                                                                rtol=1e-12, atol=0.0):
+        raise InputError("map_turn_optimum.mach", f"{mach.size} nodes from {mach[0]:g} to "
+                         f"{mach[-1]:g}", f"the problem's {problem.path.mach.size} nodes "
+                         f"from {problem.path.mach[0]:g} to {problem.path.mach[-1]:g}")
+    start = float(mapped.fuel_fraction[0])
+    if abs(start - problem.fuel_fraction_start) > 1e-12:
+        raise InputError("map_turn_optimum.fuel_fraction[0]", start,
+                         f"{problem.fuel_fraction_start:g} (fuel_fraction_start)")
+    q = np.asarray(mapped.dynamic_pressure, dtype=float)
+    slack = 1e-9 * np.abs(q_high)
+    if np.any(q < q_low - slack) or np.any(q > q_high + slack):
+        raise InputError("map_turn_optimum.dynamic_pressure", f"{q.min():.6g}-{q.max():.6g} Pa",
+                         "within the dynamic-pressure bounds and on the fixed ends")
+
+
 def _free_own_turn_ascent(base: Problem, empty_mass: float, q_low, q_high, angle: float,
-                          count: int, seed: int) -> Trajectory:
+                          count: int, seed: int, mapped: Trajectory | None = None
+                          ) -> Trajectory:
     """Return the free-altitude direct optimum with every node priced on its own turn.
 
     The ends' flight-path angles are bounded by a reference ascent's (sin γ_1 no
@@ -414,7 +454,8 @@ def _free_own_turn_ascent(base: Problem, empty_mass: float, q_low, q_high, angle
     own-turn envelope's where lower (:func:`_own_turn_ascent`). So the free problem
     holds that constant-q ascent, which is its first start. Where it cannot be flown,
     the map-turn free optimum's (:func:`_free_ascent`) on its own-turn envelope. Not
-    the map-turn optimum's first: its end angles are free in its own pricing (MAX-1B's
+    the map-turn optimum's first (``mapped``, computed here unless given): its end angles
+    are free in its own pricing (MAX-1B's
     with the ends at 100 kPa starts at 2.5°, twice the climb's 1.24°, and from there the
     own-turn optimum pushed over into a path SLSQP could not make feasible). The other
     starts: the map-turn optimum on its own-turn envelope, and the own-turn envelopes
@@ -423,7 +464,8 @@ def _free_own_turn_ascent(base: Problem, empty_mass: float, q_low, q_high, angle
     if not base.climb_gravity:
         raise InputError("climb_gravity", False, "True with own_turn and free altitude (the "
                          "normal balance prices the path's own γ, and its gravity with it)")
-    mapped = _free_ascent(base, q_low, q_high, angle, count, seed)
+    if mapped is None:
+        mapped = _free_ascent(base, q_low, q_high, angle, count, seed)
     q_map = np.asarray(mapped.dynamic_pressure, dtype=float)
     top = np.clip(np.full(q_map.size, q_high[1]), q_low, q_high)
     starts, reference = [], None

@@ -183,6 +183,47 @@ def test_free_own_turn_is_refused_where_it_is_not_built(interior, keyword, name)
     assert error.value.name == name
 
 
+@pytest.mark.parametrize("fixed", [False, True])
+def test_free_own_turn_reuses_a_given_map_turn_optimum(interior, fixed):
+    """``map_turn_optimum``: the map-turn free optimum of the same arguments, given, gives
+    the own-turn optimum it would have computed, to the last bit (A and B)."""
+    ends = {"dynamic_pressure_start": 100e3, "dynamic_pressure_end": 100e3} if fixed else {}
+    plain = optimize_ascent(interior, 7.0, 9.0, "free", 0.5, nodes=6, starts=4, **ends)
+    own = optimize_ascent(interior, 7.0, 9.0, "free", 0.5, nodes=6, starts=4, own_turn=True,
+                          **ends)
+    reused = optimize_ascent(interior, 7.0, 9.0, "free", 0.5, nodes=6, starts=4,
+                             own_turn=True, map_turn_optimum=plain, **ends)
+    assert reused.fuel_used == own.fuel_used
+    assert np.array_equal(reused.acceleration, own.acceleration)
+    assert np.array_equal(reused.dynamic_pressure, own.dynamic_pressure)
+    assert reused.message == own.message
+
+
+def test_a_map_turn_optimum_of_another_problem_is_refused(interior):
+    plain = optimize_ascent(interior, 7.0, 9.0, "free", 0.5, nodes=6, starts=2)
+    constant = optimize_ascent(interior, 7.0, 9.0, 100e3, 0.5, nodes=6, spacing="mach")
+    cases = [
+        ({"nodes": 7}, plain, "map_turn_optimum.mach"),
+        ({"fuel_fraction_start": 0.4}, plain, "map_turn_optimum.fuel_fraction[0]"),
+        ({"dynamic_pressure_start": 100e3}, plain, "map_turn_optimum.dynamic_pressure"),
+        ({}, normal_free := optimize_ascent(interior, 7.0, 9.0, "free", 0.5, nodes=6, starts=2,
+                                            own_turn=True), "map_turn_optimum"),
+        ({}, "a path", "map_turn_optimum"),
+    ]
+    for changes, offered, name in cases:
+        arguments = {"nodes": 6, "fuel_fraction_start": 0.5, "starts": 2, **changes}
+        start = arguments.pop("fuel_fraction_start")
+        with pytest.raises(InputError) as error:
+            optimize_ascent(interior, 7.0, 9.0, "free", start, own_turn=True,
+                            map_turn_optimum=offered, **arguments)
+        assert error.value.name == name, (changes, str(error.value))
+    assert normal_free.own_turn
+    with pytest.raises(InputError) as error:  # only with own turns and free altitude
+        optimize_ascent(interior, 7.0, 9.0, 100e3, 0.5, nodes=6, own_turn=True,
+                        map_turn_optimum=constant)
+    assert error.value.name == "map_turn_optimum"
+
+
 def test_max1b_free_own_turn_with_fixed_ends_keeps_the_top_q(max1b):
     """MAX-1B refined map, ends at 100 kPa (the paper's B), 26 nodes in Mach: on the map's
     turn the free path dips to 94.8 kPa at Mach 4.6 for 0.05 kg (8 starts); on its own
