@@ -100,9 +100,6 @@ def _checked(args) -> dict:
     if args.own_turn and q == "free" and args.no_climb_gravity:
         raise OptimizeCommandError("--own-turn with --no-climb-gravity: the own-turn free path "
                                    "prices its own flight-path angle, and its gravity with it")
-    if args.own_turn and q == "free" and args.solver != "slsqp":
-        raise OptimizeCommandError(f"--own-turn with --q-kpa free and --solver {args.solver}: "
-                                   "the own-turn free path runs on slsqp")
     if args.no_climb_gravity and q != "free":
         raise OptimizeCommandError("--no-climb-gravity: only with --q-kpa free (at a constant "
                                    "q the path climbs as the map's trims did)")
@@ -423,8 +420,8 @@ def add_optimize_parser(subparsers, parser_class=None) -> argparse.ArgumentParse
                         "(default 1,2,3,4)")
     parser.add_argument("--nodes", type=int, default=31, help="nodes in speed (default 31)")
     parser.add_argument("--solver", default="slsqp", choices=SOLVERS,
-                        help="solver of the direct method at constant q: slsqp (default) or "
-                        "ipopt (CasADi; sparse, for hundreds of nodes and more)")
+                        help="solver of the direct method: slsqp (default) or ipopt "
+                        "(CasADi; sparse, for hundreds of nodes and more at constant q)")
     parser.add_argument("--starts", type=int, default=8,
                         help="starts of the direct method (default 8; with --q-kpa free the "
                              "first is the dynamic-programming grid's optimum)")
@@ -437,11 +434,11 @@ def add_optimize_parser(subparsers, parser_class=None) -> argparse.ArgumentParse
                              "dynamic_programming schedules on "
                              "their own turns inside the solver (the normal balance; the "
                              "direct method's end accelerations held at the map-turn "
-                             "optimum's; slsqp, or ipopt at constant q), --convergence too; "
+                             "optimum's; slsqp or ipopt), --convergence too; "
                              "sequential keeps the map's turn. With --q-kpa free "
-                             "(slsqp): the free path and the constant-q rows beside it, its "
-                             "end angles bounded by the own-turn optimum's at the corridor's "
-                             "top q")
+                             "(slsqp or ipopt): the free path and the constant-q rows beside "
+                             "it, its end angles bounded by the own-turn optimum's at the "
+                             "corridor's top q")
     parser.add_argument("--convergence", metavar="N1,N2,...",
                         help="also optimise the first method at these node counts and print "
                         "the change, the observed order and Richardson's error estimate "

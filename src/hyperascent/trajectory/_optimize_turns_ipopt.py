@@ -143,7 +143,9 @@ def turning_ipopt_schedule(turning: TurningProblem, starts: list[np.ndarray],
     Parameters
     ----------
     turning : TurningProblem
-        The nodes, the model and the end rule (``end_accelerations``); constant q.
+        The nodes, the model and the end rule (``end_accelerations``); q fixed at each
+        node (a constant-q path, or a free path's nodes at given q: its slope k and κ
+        are :class:`~hyperascent.trajectory._turns.PathTurns`' on that path).
     starts : list of numpy.ndarray
         Starting schedules [m/s^2]; ν and the fuel of each start are its own
         (:meth:`TurningProblem.ratio`, :meth:`TurningProblem.fuel_profile`).
@@ -170,15 +172,11 @@ def turning_ipopt_schedule(turning: TurningProblem, starts: list[np.ndarray],
 
     Raises
     ------
-    InputError
-        If the path is not at constant q (a free path's q are the SLSQP path's variables).
     ConvergenceError
         If no start gives a schedule.
     """
     if hessian not in ("exact", "limited-memory"):
         raise InputError("hessian", hessian, "'limited-memory' or 'exact'")
-    if turning.path.acceleration_factor is not None:
-        raise InputError("solver", "ipopt", "'slsqp' on a free-altitude path's own turns")
     ca = casadi_module()
     n = turning.path.size
     # the partials' and Hessians' callbacks stay referenced while the solver lives

@@ -44,6 +44,7 @@ from hyperascent.trajectory._optimize_direct import direct_schedule, start_sched
 from hyperascent.trajectory._optimize_free import finish_free_start, free_problem, free_schedule
 from hyperascent.trajectory._optimize_free_ipopt import free_ipopt_schedule
 from hyperascent.trajectory._optimize_free_turns import end_slopes, free_turning_schedule
+from hyperascent.trajectory._optimize_free_turns_ipopt import free_turning_ipopt_schedule
 from hyperascent.trajectory._optimize_inputs import checked_count, checked_free, checked_problem
 from hyperascent.trajectory._optimize_ipopt import ipopt_schedule
 from hyperascent.trajectory._optimize_problem import Problem
@@ -158,11 +159,13 @@ def optimize_ascent(model, mach_start: float, mach_end: float, dynamic_pressure:
         ``"direct"`` (SLSQP, or Ipopt on a, u and ν with the normal balance as
         constraints, :mod:`~hyperascent.trajectory._optimize_turns_ipopt`),
         ``"max_acceleration"``, ``"constant"`` and ``"dynamic_programming"`` (over
-        pairs of neighbours' levels) at constant q, and ``"direct"`` (SLSQP, with
-        ``climb_gravity``) with free altitude
-        (:mod:`~hyperascent.trajectory._optimize_free_turns`: ν also depends on
-        q_i−2..q_i+2, and the ends' flight-path angles are bounded by the own-turn
-        optimum's at the corridor's top q); the model needs its ``empty_mass``
+        pairs of neighbours' levels) at constant q, and ``"direct"`` (with
+        ``climb_gravity``) with free altitude (SLSQP,
+        :mod:`~hyperascent.trajectory._optimize_free_turns`: ν also depends on
+        q_i−2..q_i+2; or Ipopt on a, q, u and ν,
+        :mod:`~hyperascent.trajectory._optimize_free_turns_ipopt`; the ends' flight-path
+        angles are bounded by the own-turn optimum's at the corridor's top q); the model
+        needs its ``empty_mass``
         (:attr:`Surrogate.empty_mass`).
     map_turn_optimum : Trajectory, optional
         With ``own_turn`` and free altitude: the map-turn free optimum of the same
@@ -254,7 +257,7 @@ def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fractio
             if map_turn_optimum is not None:
                 _check_map_turn_optimum(map_turn_optimum, problem, q_low, q_high)
             return _free_own_turn_ascent(problem, float(model.empty_mass), q_low, q_high,
-                                         angle, count, seed, map_turn_optimum)
+                                         angle, count, seed, map_turn_optimum, solver)
         if method == "dynamic_programming":
             pressures = checked_count("dynamic_pressure_levels", dynamic_pressure_levels, 2)
             a, q, message = free_dynamic_programming_schedule(problem, q_low, q_high, angle,
@@ -310,9 +313,6 @@ def _check_own_turn(model, method: str, solver: str, free: bool) -> None:
     if method not in OWN_TURN_METHODS:
         raise InputError("own_turn", True, "False unless method is one of "
                          + ", ".join(repr(m) for m in OWN_TURN_METHODS))
-    if free and solver != "slsqp":
-        raise InputError("own_turn", True, "False with dynamic_pressure = 'free' unless "
-                         "solver = 'slsqp'")
     if free and method != "direct":
         raise InputError("own_turn", True, "False with dynamic_pressure = 'free' unless "
                          "method = 'direct'")
@@ -443,8 +443,8 @@ def _check_map_turn_optimum(mapped, problem: Problem, q_low, q_high) -> None:
 
 
 def _free_own_turn_ascent(base: Problem, empty_mass: float, q_low, q_high, angle: float,
-                          count: int, seed: int, mapped: Trajectory | None = None
-                          ) -> Trajectory:
+                          count: int, seed: int, mapped: Trajectory | None = None,
+                          solver: str = "slsqp") -> Trajectory:
     """Return the free-altitude direct optimum with every node priced on its own turn.
 
     The ends' flight-path angles are bounded by a reference ascent's (sin γ_1 no
@@ -459,19 +459,23 @@ def _free_own_turn_ascent(base: Problem, empty_mass: float, q_low, q_high, angle
     with the ends at 100 kPa starts at 2.5°, twice the climb's 1.24°, and from there the
     own-turn optimum pushed over into a path SLSQP could not make feasible). The other
     starts: the map-turn optimum on its own-turn envelope, and the own-turn envelopes
-    at q_low and at the corridor's middle.
+    at q_low and at the corridor's middle. ``solver`` solves all three problems (the
+    map-turn free one, the constant-q one at the top q and the own-turn free one: SLSQP,
+    or Ipopt on a, q, the fuel and ν,
+    :mod:`~hyperascent.trajectory._optimize_free_turns_ipopt`).
     """
     if not base.climb_gravity:
         raise InputError("climb_gravity", False, "True with own_turn and free altitude (the "
                          "normal balance prices the path's own γ, and its gravity with it)")
     if mapped is None:
-        mapped = _free_ascent(base, q_low, q_high, angle, count, seed)
+        mapped = _free_ascent(base, q_low, q_high, angle, count, seed, solver)
     q_map = np.asarray(mapped.dynamic_pressure, dtype=float)
     top = np.clip(np.full(q_map.size, q_high[1]), q_low, q_high)
     starts, reference = [], None
     top_problem = free_problem(base, top)
     try:
-        constant = _own_turn_ascent(top_problem, empty_mass, "direct", None, count, seed)
+        constant = _own_turn_ascent(top_problem, empty_mass, "direct", None, count, seed,
+                                    solver)
     except (InputError, ConvergenceError):  # the top q cannot be flown on its own turns
         constant = None
     else:
@@ -500,8 +504,9 @@ def _free_own_turn_ascent(base: Problem, empty_mass: float, q_low, q_high, angle
                                "angles: neither the top q nor the map-turn optimum can be "
                                "flown on its own turns")
     end_sines = tuple(float(v) for v in reference[1])
-    a, q, converged, message = free_turning_schedule(base, empty_mass, q_low, q_high, angle,
-                                                     end_sines, starts)
+    optimiser = free_turning_ipopt_schedule if solver == "ipopt" else free_turning_schedule
+    a, q, converged, message = optimiser(base, empty_mass, q_low, q_high, angle, end_sines,
+                                         starts)
     turning = TurningProblem(free_problem(base, q), empty_mass,
                              end_accelerations=(float(a[0]), float(a[-1])))
     kept = (f"; {constant.fuel_used:.10g} kg at the top q" if constant is not None else "")

@@ -349,13 +349,19 @@ def test_free_altitude_own_turn_rows(capsys, tmp_path):
     assert rows[-1]["converged"]
     for row in rows:
         assert row["normal_balance_fuel_kg"] == pytest.approx(row["fuel_used_kg"], rel=1e-8)
+    pytest.importorskip("casadi")  # and on Ipopt: the same rows, the same fuels
+    ipopt = run_json(capsys, "--map", str(path), "--q-kpa", "free", "--nodes", "6", "--fuel",
+                     "0.5", "--starts", "4", "--method", "direct", "--own-turn", "--solver",
+                     "ipopt")["results"]
+    assert [row["method"] for row in ipopt] == [row["method"] for row in rows]
+    assert "Ipopt on its own turns" in ipopt[-1]["message"]
+    for mine, theirs in zip(ipopt, rows, strict=True):
+        assert mine["fuel_used_kg"] == pytest.approx(theirs["fuel_used_kg"], rel=1e-8)
 
 
 @pytest.mark.parametrize(("args", "words"), [
     (["--q-kpa", "free", "--own-turn", "--no-climb-gravity"],
      "--own-turn with --no-climb-gravity"),
-    (["--q-kpa", "free", "--own-turn", "--solver", "ipopt"],
-     "--own-turn with --q-kpa free and --solver ipopt"),
 ])
 def test_bad_own_turn_options_are_named(args, words, capsys, tmp_path):
     status = cli.main(["optimize", "--map", str(tmp_path / "none.nc"), *args])

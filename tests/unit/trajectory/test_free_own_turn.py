@@ -174,7 +174,6 @@ def test_free_own_turn_accelerations_are_optimal_on_the_truth(interior):
 
 @pytest.mark.parametrize(("keyword", "name"), [
     ({"method": "max_acceleration"}, "own_turn"),
-    ({"solver": "ipopt"}, "own_turn"),
     ({"climb_gravity": False}, "climb_gravity"),
 ])
 def test_free_own_turn_is_refused_where_it_is_not_built(interior, keyword, name):

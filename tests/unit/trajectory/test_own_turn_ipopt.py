@@ -82,13 +82,9 @@ def test_max1b_ipopt_own_turn_optimum_is_slsqps(max1b):
     assert balance.envelope_margin.min() > -1e-7
 
 
-def test_ipopt_own_turn_refuses_what_it_does_not_solve(interior):
+def test_ipopt_own_turn_refuses_an_unknown_hessian(interior):
     problem = checked_problem(interior, 7.0, 9.0, 100e3, 0.5, 5, None, "mach")
     turning = TurningProblem(problem, EMPTY)
     with pytest.raises(InputError, match="limited-memory") as error:
         turning_ipopt_schedule(turning, [np.full(5, 2.0)], hessian="bfgs")
     assert error.value.name == "hessian"
-    with pytest.raises(InputError, match="solver = 'slsqp'") as error:
-        optimize_ascent(interior, 7.0, 9.0, "free", 0.5, nodes=5, own_turn=True,
-                        solver="ipopt")
-    assert error.value.name == "own_turn"
