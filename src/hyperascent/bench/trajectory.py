@@ -217,6 +217,17 @@ def run_trajectory_benchmarks(repeats: int = 3, nodes: int = 50) -> list[dict]:
                     "fuel_used": float(trajectories["free", "own_turn"].fuel_used),
                     "note": "a timing case: this map's fuel flow barely depends on the mass, "
                             "which the normal balance prices (docs/models/trajectory.md)"})
+    if "ipopt" in solvers:
+        def solve_free_own_turn_ipopt():
+            trajectories["free", "own_turn", "ipopt"] = optimize_ascent(
+                own_multi_q, 7.0, 13.0, "free", method="direct", nodes=11, own_turn=True,
+                solver="ipopt")
+        timing = time_call(solve_free_own_turn_ipopt, repeats=1, warmup=0)
+        results.append({"name": "optimize_ascent free altitude on its own turns, Ipopt (a, q, "
+                                "the fuel and ν; its map-turn and 100 kPa own-turn optima on "
+                                "Ipopt first): Mach 7 -> 13, n = 11",
+                        **timing, "per_second": 1.0 / timing["median"],
+                        "fuel_used": float(trajectories["free", "own_turn", "ipopt"].fuel_used)})
     sim = time_call(lambda: simulate(TankOnly(), best, trim_function=closed_form_trim),
                     repeats=repeats)
     results.append({"name": f"simulate (closed-form trims, {2 * nodes - 1} samples)", **sim,
