@@ -50,7 +50,7 @@ from hyperascent.trajectory._optimize_ipopt import (
 )
 from hyperascent.trajectory._optimize_problem import Problem
 
-__all__ = ["WARM_START", "free_ipopt_schedule", "free_nlp"]
+__all__ = ["WARM_START", "climb_and_order_rows", "free_ipopt_schedule", "free_nlp"]
 
 #: Ipopt options that keep each start where it is: the starts are feasible schedules (the
 #: first the grid optimum), and each is to be polished locally. Ipopt's defaults for a
@@ -158,6 +158,20 @@ def _chord(ca, speed, altitude, n: int):
         return ca.vertcat(first, last)
     inside = (altitude[2:] - altitude[:-2]) / (speed[2:] - speed[:-2])
     return ca.vertcat(first, inside, last)
+
+
+def climb_and_order_rows(speed, altitude, a, max_angle: float, n: int) -> list:
+    """|γ| <= γ_max on every segment at both ends, and increasing speeds, as rows >= 0.
+
+    V_e sin γ_max ∓ a_e σ_j at the segment's start and end (Eq. 10, four rows of n − 1,
+    as :func:`~hyperascent.trajectory._free_climb.climb_rows`), then V_j+1 − V_j −
+    1e-6 (V_n − V_1) (n − 1), in CasADi symbols of V [m/s], h [m] and a [m/s^2].
+    """
+    sine = float(np.sin(max_angle))
+    segment = (altitude[1:] - altitude[:-1]) / (speed[1:] - speed[:-1])
+    start, end = a[:-1] * segment, a[1:] * segment
+    return [speed[:-1] * sine - start, speed[:-1] * sine + start, speed[1:] * sine - end,
+            speed[1:] * sine + end, speed[1:] - speed[:-1] - 1e-6 * (speed[n - 1] - speed[0])]
 
 
 def free_ipopt_schedule(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angle: float,
@@ -269,13 +283,7 @@ def free_nlp(base: Problem, q_low: np.ndarray, q_high: np.ndarray, max_angle: fl
     rate = model["flow"](equivalent, fraction, x) / a
     trapezoid = w[1:] - w[:-1] - 0.5 * (speed[1:] - speed[:-1]) * (rate[:-1] + rate[1:]) / scale
     margin = model["envelope"](equivalent, fraction, x) - equivalent
-    sine = float(np.sin(max_angle))
-    segment = (altitude[1:] - altitude[:-1]) / (speed[1:] - speed[:-1])
-    start, end = a[:-1] * segment, a[1:] * segment
-    climb = [speed[:-1] * sine - start, speed[:-1] * sine + start, speed[1:] * sine - end,
-             speed[1:] * sine + end]
-    order = speed[1:] - speed[:-1] - 1e-6 * (speed[n - 1] - speed[0])
-    rows = [trapezoid, margin, *climb, order]
+    rows = [trapezoid, margin, *climb_and_order_rows(speed, altitude, a, max_angle, n)]
     if base.climb_gravity:  # κ a within the model's accelerations
         rows.append(equivalent - base.equivalent_range[0])
     nlp = {"x": ca.vertcat(a, x, w), "f": w[-1], "g": ca.vertcat(*rows)}

@@ -50,7 +50,12 @@ from hyperascent.errors import ConvergenceError, InputError
 from hyperascent.trajectory._free_gravity import gravity
 from hyperascent.trajectory._free_normal import MapTurn
 from hyperascent.trajectory._optimize_free import best_of_starts, free_path, free_problem
-from hyperascent.trajectory._optimize_free_ipopt import WARM_START, _chord, _FreeNodeFunctions
+from hyperascent.trajectory._optimize_free_ipopt import (
+    WARM_START,
+    _chord,
+    _FreeNodeFunctions,
+    climb_and_order_rows,
+)
 from hyperascent.trajectory._optimize_free_turns import finish_free_turning
 from hyperascent.trajectory._optimize_ipopt import (
     callback_class,
@@ -197,14 +202,9 @@ def free_turning_nlp(base: Problem, empty_mass: float, q_low, q_high, max_angle:
     fuel_rate = made["flow"](x, f_eq, y) / a
     trapezoid = (w[1:] - w[:-1]
                  - 0.5 * (speed[1:] - speed[:-1]) * (fuel_rate[:-1] + fuel_rate[1:]) / scale)
-    sine = float(np.sin(max_angle))
-    segment = (altitude[1:] - altitude[:-1]) / (speed[1:] - speed[:-1])
-    start, end = a[:-1] * segment, a[1:] * segment
-    climb = [speed[:-1] * sine - start, speed[:-1] * sine + start, speed[1:] * sine - end,
-             speed[1:] * sine + end]
-    order = speed[1:] - speed[:-1] - 1e-6 * (speed[n - 1] - speed[0])
     ends = ca.vertcat(end_sines[0] - a[0] * slope[0], a[n - 1] * slope[n - 1] - end_sines[1])
-    rows = [trapezoid, balance, made["envelope"](x, f_eq, y) - x, f_eq, x, *climb, order, ends]
+    rows = [trapezoid, balance, made["envelope"](x, f_eq, y) - x, f_eq, x,
+            *climb_and_order_rows(speed, altitude, a, max_angle, n), ends]
     inf = np.inf
     low_g = [np.zeros(n - 1), np.zeros(n), np.zeros(n), np.full(n, pricing.low),
              np.full(n, pricing.a_low), *[np.zeros(n - 1)] * 4, np.zeros(n - 1), np.zeros(2)]
@@ -233,16 +233,10 @@ def free_turning_ipopt_schedule(base: Problem, empty_mass: float, q_low, q_high,
 
     Parameters
     ----------
-    base : Problem
-        Model, Mach nodes, starting fuel and a_min, with ``climb_gravity``.
-    empty_mass : float
-        m_e [kg], > 0.
-    q_low, q_high : numpy.ndarray
-        Bounds of q at each node [Pa].
-    max_angle : float
-        Largest |γ| [rad].
-    end_sines : tuple of float
-        sin γ at the first node (its upper bound) and the last (its lower bound) [-].
+    base, empty_mass, q_low, q_high, max_angle, end_sines
+        As :func:`~hyperascent.trajectory._optimize_free_turns.free_turning_schedule`
+        (model and Mach nodes with ``climb_gravity``; m_e [kg]; q bounds per node [Pa];
+        largest |γ| [rad]; the end angles' sines [-]).
     starts : list of (numpy.ndarray, numpy.ndarray)
         Starting (a [m/s^2], q [Pa]) schedules; ν and the fuel of each are its own.
     max_iterations : int
