@@ -160,6 +160,7 @@ from hyperascent.constants import (
 from hyperascent.errors import InputError, require_in_range
 from hyperascent.gas._friction_kernels import van_driest_ii_cf_scalar
 from hyperascent.gas.mechanism import solution
+from hyperascent.gas.species_thermo import SpeciesThermo
 from hyperascent.propulsion._flamelet_kernel import (
     air_temperature_at,
     flamelet_source,
@@ -296,6 +297,8 @@ class DuctClosure:
         self.table = table
         self.walls = friction_walls
         self.gas = solution(mechanism)
+        # Cantera's NASA-7 data, evaluated compiled (no Cantera state per right-hand side)
+        self.species_thermo = SpeciesThermo.from_solution(self.gas)
         species = tuple(self.gas.species_names)
         if tuple(s.upper() for s in table.species) != tuple(s.upper() for s in species):
             raise InputError("table.species", table.species, f"the species of {mechanism}")
@@ -509,12 +512,11 @@ class DuctClosure:
             u, p, T = float(y[0]), float(y[1]), float(y[2])
             mdot_k = y[3:3 + self.n]
             Y = mdot_k / mdot_k.sum()
-            # One Cantera state (T, p, Y clipped at 0) serves the wall friction here and
+            # One state (T, p, Y clipped at 0) serves the wall friction here and
             # the air temperature of ``source`` at the same (T, p, Y) (its enthalpy kept).
-            gas = self.gas
-            gas.TPY = T, p, np.maximum(Y, 0.0)
-            self._clipped_state = (T, p, Y.tobytes(), gas.enthalpy_mass)
-            self.cf = self.walls.mean_cf_from(self.s, u, p, T, gas.cp_mass, gas.cv_mass)
+            cp, cv, h = self._clipped_properties(T, p, Y)
+            self._clipped_state = (T, p, Y.tobytes(), h)
+            self.cf = self.walls.mean_cf_from(self.s, u, p, T, cp, cv)
 
     def friction(self, s: float) -> float:
         """Perimeter-mean Fanning cf at the state last observed [-]."""
@@ -534,8 +536,24 @@ class DuctClosure:
         state = self._clipped_state
         if state is not None and state[0] == T and state[1] == p and state[2] == Y.tobytes():
             return state[3]  # observe set this very state (walls on)
-        self.gas.TPY = T, p, np.maximum(Y, 0.0)
-        return self.gas.enthalpy_mass
+        return self._clipped_properties(T, p, Y)[2]
+
+    def _clipped_properties(self, T: float, p: float, Y: np.ndarray) -> tuple[float, float, float]:
+        """(cp, cv [J/(kg K)], h [J/kg]) of Cantera's ``TPY = T, p, max(Y, 0)``.
+
+        Compiled (:class:`~hyperascent.gas.species_thermo.SpeciesThermo`: the same
+        NASA-7 sums as Cantera's); a state Cantera would reject (T or the
+        density not positive) is handed to it, to raise its own error.
+        """
+        clipped = np.maximum(Y, 0.0)
+        total = float(clipped.sum())
+        R = float(np.dot(clipped, self.species_thermo.inverse_molar_masses)) / total \
+            if total > 0.0 else math.nan
+        if not (T > 0.0 and p / (R * T) > 0.0):
+            gas = self.gas
+            gas.TPY = T, p, clipped
+            return gas.cp_mass, gas.cv_mass, gas.enthalpy_mass
+        return self.species_thermo.normalised(T, clipped)
 
     def source(self, T: float, p: float, Y: np.ndarray) -> ManifoldSource | np.ndarray:
         """Source of the section-mean composition on the manifold at the observed position.

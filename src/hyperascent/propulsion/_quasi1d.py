@@ -90,6 +90,7 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
+from hyperascent.gas.species_thermo import SpeciesThermo
 from hyperascent.gas.thermo import TEMPERATURE_RANGE, ThermallyPerfectGas
 
 __all__ = ["CanteraThermo", "FrozenThermo", "ManifoldSource", "Quasi1DSystem"]
@@ -139,6 +140,8 @@ class CanteraThermo:
         self.universal_gas_constant = float(cantera.gas_constant)  # J/(kmol K)
         self.source_terms = source_terms
         self.n = len(self.species)
+        # Cantera's NASA-7 data, evaluated compiled (no Cantera state per right-hand side)
+        self.species_thermo = SpeciesThermo.from_solution(gas)
 
     def _set(self, T: float, p: float, Y: np.ndarray) -> None:
         self.gas.set_unnormalized_mass_fractions(Y)
@@ -149,11 +152,15 @@ class CanteraThermo:
 
         dY/dt is an array, or the :class:`ManifoldSource` a closure returned.
         """
-        self._set(T, p, Y)
-        gas = self.gas
-        cp = gas.cp_mass
-        h_k = gas.partial_molar_enthalpies * self.inverse_molar_masses
         R = self.universal_gas_constant * float(np.dot(Y, self.inverse_molar_masses))
+        if self.source_terms is None or not _accepted(T, p, R):
+            # Cantera's kinetics need its state; a state it rejects raises its own error
+            self._set(T, p, Y)
+            gas = self.gas
+            cp = gas.cp_mass
+            h_k = gas.partial_molar_enthalpies * self.inverse_molar_masses
+        else:  # the same polynomials and sums as Cantera's (gas.species_thermo)
+            cp, h_k = self.species_thermo.unnormalised(T, Y)
         if self.source_terms is None:
             source = gas.net_production_rates * self.molar_masses / gas.density
         else:
@@ -185,6 +192,17 @@ class CanteraThermo:
         gas.HP = h + 0.5 * u * u, p
         T0, s1 = gas.T, gas.entropy_mass
         return float(T0), float(p * np.exp((s1 - s0) / R))
+
+
+def _accepted(T: float, p: float, R: float) -> bool:
+    """Whether Cantera accepts the state: T > 0 and density p/(R T) > 0 (NaN fails both).
+
+    R = R_u sum_k Y_k/W_k [J/(kg K)] of the mass fractions as given; Cantera
+    raises on a state that fails, so the compiled thermo hands those to it.
+    """
+    if R == 0.0:
+        return False
+    return T > 0.0 and p / (R * T) > 0.0
 
 
 class FrozenThermo:
