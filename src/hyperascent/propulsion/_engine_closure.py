@@ -522,6 +522,20 @@ class DuctClosure:
         """Perimeter-mean Fanning cf at the state last observed [-]."""
         return self.cf
 
+    def compiled_system(self, thermo, area, hydraulic_diameter, friction_coefficient,
+                        wall_heat_flux, streams, constant_pressure, functions):
+        """Build the duct ODEs with ``observe``, ``source`` and ``friction`` in one compiled call.
+
+        :func:`~hyperascent.propulsion.combustor.integrate_duct` asks for it when
+        ``observe`` is its state observer; None where an input is of a kind the
+        kernel does not compile (the Python path then runs). Arguments: those of
+        :func:`~._closure_system.closure_system`.
+        """
+        from hyperascent.propulsion._closure_system import closure_system  # imports this module
+
+        return closure_system(self, thermo, area, hydraulic_diameter, friction_coefficient,
+                              wall_heat_flux, streams, constant_pressure, functions)
+
     def air_temperature_slope(self, T: float, p: float, Y: np.ndarray, Z: float):
         """(T_a [K], dT_a/dh [K kg/J]) of the mean state, at fixed Z (module docstring).
 

@@ -427,6 +427,7 @@ def _injection_function(streams, n: int, Y_of):
                 total = (total[0] + rate, total[1] + rY, total[2] + rh, total[3] + ru)
         return total
 
+    injection.streams = tuple(rates)  # for a compiled right-hand side (_closure_system)
     edges = [edge for a, b, *_ in rates for edge in (a, b)]
     return injection, edges
 
@@ -613,9 +614,18 @@ def integrate_duct(
     else:
         if not callable(state_observer):
             raise InputError("state_observer", state_observer, "a callable (s, y) -> None")
-        system = _ObservedSystem(thermo, area_fn, dh_fn, cf_fn, qw_fn, injection,
-                                 constant_pressure)
-        system.observer = state_observer
+        # an engine closure's compiled right-hand side: the same values, fewer Python calls
+        owner = getattr(state_observer, "__self__", None)
+        builder = getattr(owner, "compiled_system", None)
+        system = None
+        if builder is not None and state_observer == owner.observe:
+            system = builder(thermo, area, hydraulic_diameter, friction_coefficient,
+                             wall_heat_flux, injection.streams, constant_pressure,
+                             (area_fn, dh_fn, cf_fn, qw_fn, injection))
+        if system is None:
+            system = _ObservedSystem(thermo, area_fn, dh_fn, cf_fn, qw_fn, injection,
+                                     constant_pressure)
+            system.observer = state_observer
     if int(max_rhs) != max_rhs or max_rhs < 1:
         raise InputError("max_rhs", max_rhs, "an integer >= 1")
     system.max_rhs = int(max_rhs)
