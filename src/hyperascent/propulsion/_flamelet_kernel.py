@@ -127,8 +127,17 @@ def flamelet_source(w, dw, log_p, t_air, y_h2o, seed, u, log_p_grid, t_air_grid,
     mean_eq = 0.0
     eq_p = 0.0
     eq_t = 0.0
+    # nodes of zero weight and zero slope add only zeros (a finite table): skipped, the
+    # same sums to the bit
+    present = np.empty(n_z, dtype=np.int64)
+    n_present = 0
+    for i in range(n_z):
+        if w[i] != 0.0 or dw[i] != 0.0:
+            present[n_present] = i
+            n_present += 1
     for k in range(4):
-        for i in range(n_z):
+        for m in range(n_present):
+            i = present[m]
             e = w[i] * h2o_eq[i, corner_p[k], corner_t[k]]
             mean_eq += corner_w[k] * e
             eq_p += corner_wa[k] * e
@@ -147,19 +156,26 @@ def flamelet_source(w, dw, log_p, t_air, y_h2o, seed, u, log_p_grid, t_air_grid,
     d_eq = 0.0
     slope = np.zeros(n_species)
     mixing = np.zeros(n_species)
+    one_g = 1.0 - g
+    one_gr = 1.0 - gr
     for k in range(4):
         jp, jt, wc, wa, wb = corner_p[k], corner_t[k], corner_w[k], corner_wa[k], corner_wb[k]
-        for i in range(n_z):
-            rate += wc * w[i] * ((1.0 - gr) * rate_table[i, kr, jp, jt]
-                                 + gr * rate_table[i, kr + 1, jp, jt])
-            d_eq += wc * dw[i] * h2o_eq[i, jp, jt]
+        for m in range(n_present):
+            i = present[m]
+            # the products of each term as written out: wc w_i, wc dw_i, wa w_i, wb w_i
+            wcw, wcd, waw, wbw = wc * w[i], wc * dw[i], wa * w[i], wb * w[i]
+            rate += wcw * (one_gr * rate_table[i, kr, jp, jt] + gr * rate_table[i, kr + 1, jp, jt])
+            d_eq += wcd * h2o_eq[i, jp, jt]
+            y_low = y_nodes[i, ic, jp, jt]
+            y_high = y_nodes[i, ic + 1, jp, jt]
+            slope_k = slope_table[i, ic, jp, jt]
             for n in range(n_species):
-                y = (1.0 - g) * y_nodes[i, ic, jp, jt, n] + g * y_nodes[i, ic + 1, jp, jt, n]
-                slope[n] += wc * w[i] * slope_table[i, ic, jp, jt, n]
-                mixing[n] += wc * dw[i] * y
-                manifold[n] += wc * w[i] * y
-                per_p[n] += wa * w[i] * y
-                per_t[n] += wb * w[i] * y
+                y = one_g * y_low[n] + g * y_high[n]
+                slope[n] += wcw * slope_k[n]
+                mixing[n] += wcd * y
+                manifold[n] += wcw * y
+                per_p[n] += waw * y
+                per_t[n] += wbw * y
     # on the manifold: d/ds = slope dc/ds + (mixing at fixed c), with dC/ds = rate/u for
     # the unnormalised C = Y_H2O = c <Y_eq>; at fixed C a change of <Y_eq> moves c
     dc_ds = (rate / u - c * d_eq) / mean_eq
