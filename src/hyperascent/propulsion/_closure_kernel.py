@@ -27,6 +27,7 @@ import numpy as np
 
 from hyperascent.gas._species_kernels import normalised_state, unnormalised_state
 from hyperascent.propulsion._engine_closure import _mean_cf
+from hyperascent.propulsion._field_weights_kernel import pairwise_sum
 from hyperascent.propulsion._flamelet_kernel import (
     air_temperature_at,
     flamelet_source,
@@ -91,33 +92,6 @@ WALLS_X0, WALLS_WIDTH, X_LIP, WALL_T, BETA, SUTHERLAND, GAS_CONSTANT = (
 def _part(data, offsets, i):
     """Packed array i of ``data`` (a contiguous view)."""
     return data[offsets[i]:offsets[i + 1]]
-
-
-@numba.njit(cache=True)
-def pairwise_sum(a):
-    """Sum a 1-D array as NumPy's ``ndarray.sum`` adds it (its pairwise loop, <= 128 terms).
-
-    Below 8 terms one running sum; from 8 to 128 eight running sums
-    r_j = a_j + a_(j+8) + ..., combined as ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7)),
-    then the rest added in order: the same bits as NumPy.
-    """
-    n = a.size
-    if n < 8:
-        total = 0.0
-        for i in range(n):
-            total += a[i]
-        return total
-    r = a[:8].copy()
-    i = 8
-    while i < n - (n % 8):
-        for j in range(8):
-            r[j] += a[i + j]
-        i += 8
-    total = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]))
-    while i < n:
-        total += a[i]
-        i += 1
-    return total
 
 
 @numba.njit(cache=True)

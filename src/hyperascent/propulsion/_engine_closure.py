@@ -161,6 +161,7 @@ from hyperascent.errors import InputError, require_in_range
 from hyperascent.gas._friction_kernels import van_driest_ii_cf_scalar
 from hyperascent.gas.mechanism import solution
 from hyperascent.gas.species_thermo import SpeciesThermo
+from hyperascent.propulsion._field_weights_kernel import field_weights
 from hyperascent.propulsion._flamelet_kernel import (
     air_temperature_at,
     flamelet_source,
@@ -261,14 +262,9 @@ def _weights_and_variance(jic, nodes, x, closure, ny, nz, variance_cap):
         s = jic.jet_spacing
         z = jic.jet_positions[0] - 0.5 * s + (np.arange(nz) + 0.5) * (s / nz)
         field = jic.mixture_fraction(x, y[:, None], z[None, :]).ravel()
-        mean = float(field.mean())
-        variance = float(np.mean((field - mean) ** 2))
-        if variance > variance_cap:
-            field = mean + math.sqrt(variance_cap / variance) * (field - mean)
-        i = np.clip(np.searchsorted(nodes, field, side="right") - 1, 0, nodes.size - 2)
-        t = np.clip((field - nodes[i]) / (nodes[i + 1] - nodes[i]), 0.0, 1.0)
-        w = np.bincount(i, 1.0 - t, nodes.size) + np.bincount(i + 1, t, nodes.size)
-        return w / w.sum(), variance
+        # mean, variance, cap and hat-function weights: compiled, NumPy's sums to the bit
+        return field_weights(np.ascontiguousarray(field, dtype=float),
+                             np.ascontiguousarray(nodes, dtype=float), float(variance_cap))
     stats = jic.cross_section_statistics(x)
     variance = float(stats.variance)
     capped = 0.0 if closure == "mean" else min(variance, variance_cap,
