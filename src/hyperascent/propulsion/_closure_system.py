@@ -29,6 +29,8 @@ from hyperascent.propulsion.combustor import DuctArea
 
 __all__ = ["ClosureSystem", "closure_system"]
 
+_closure_derivatives = kernel.closure_derivatives
+
 
 def _constant(value) -> float | None:
     """Return a constant input as a float; None for a callable (not compiled)."""
@@ -39,10 +41,10 @@ def _constant(value) -> float | None:
 
 def _duct(value) -> DuctArea | None:
     """Return the DuctArea of ``value`` (one, or its bound ``hydraulic_diameter``), else None."""
-    if isinstance(value, DuctArea):
+    if type(value) is DuctArea:  # not a subclass: its methods could differ
         return value
     owner = getattr(value, "__self__", None)
-    if isinstance(owner, DuctArea) and getattr(value, "__func__", None) is \
+    if type(owner) is DuctArea and getattr(value, "__func__", None) is \
             DuctArea.hydraulic_diameter:
         return owner
     return None
@@ -178,6 +180,7 @@ class ClosureSystem(Quasi1DSystem):
                                 closure.i_h2o], dtype=np.int64)
         self._tables = (np.ascontiguousarray(closure.weights, dtype=float), closure._h2o_eq,
                         closure._rate, closure._slope, closure._y_nodes)
+        self._inputs = (self._data, self._offsets, self._flags, *self._tables)
         if n != closure.n:
             raise ValueError("the thermo and the closure have different species")
 
@@ -199,8 +202,7 @@ class ClosureSystem(Quasi1DSystem):
         s = float(s)
         y = np.ascontiguousarray(y, dtype=float)
         try:
-            out, mach2, ok, manifold, looked_up, cf = kernel.closure_derivatives(
-                s, y, self._data, self._offsets, self._flags, *self._tables)
+            out, mach2, ok, manifold, looked_up, cf = _closure_derivatives(s, y, *self._inputs)
         except ZeroDivisionError:
             ok = False
         if not ok:
@@ -216,6 +218,10 @@ class ClosureSystem(Quasi1DSystem):
         if manifold:
             self.manifold = True
         return out, mach2
+
+    def __call__(self, s: float, y: np.ndarray) -> np.ndarray:
+        """dy/ds [SI per metre] (the solver's right-hand side)."""
+        return self.derivatives(s, y)[0]
 
     def mach(self, y: np.ndarray) -> float:
         """Frozen Mach number of state y [-] (:meth:`Quasi1DSystem.mach`, compiled)."""
