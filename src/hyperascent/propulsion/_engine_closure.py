@@ -160,6 +160,8 @@ from hyperascent.constants import (
 from hyperascent.errors import InputError, require_in_range
 from hyperascent.gas._friction_kernels import van_driest_ii_cf_scalar
 from hyperascent.gas.mechanism import solution
+from hyperascent.gas.species_thermo import SpeciesThermo
+from hyperascent.propulsion._field_weights_kernel import field_weights
 from hyperascent.propulsion._flamelet_kernel import (
     air_temperature_at,
     flamelet_source,
@@ -260,14 +262,9 @@ def _weights_and_variance(jic, nodes, x, closure, ny, nz, variance_cap):
         s = jic.jet_spacing
         z = jic.jet_positions[0] - 0.5 * s + (np.arange(nz) + 0.5) * (s / nz)
         field = jic.mixture_fraction(x, y[:, None], z[None, :]).ravel()
-        mean = float(field.mean())
-        variance = float(np.mean((field - mean) ** 2))
-        if variance > variance_cap:
-            field = mean + math.sqrt(variance_cap / variance) * (field - mean)
-        i = np.clip(np.searchsorted(nodes, field, side="right") - 1, 0, nodes.size - 2)
-        t = np.clip((field - nodes[i]) / (nodes[i + 1] - nodes[i]), 0.0, 1.0)
-        w = np.bincount(i, 1.0 - t, nodes.size) + np.bincount(i + 1, t, nodes.size)
-        return w / w.sum(), variance
+        # mean, variance, cap and hat-function weights: compiled, NumPy's sums to the bit
+        return field_weights(np.ascontiguousarray(field, dtype=float),
+                             np.ascontiguousarray(nodes, dtype=float), float(variance_cap))
     stats = jic.cross_section_statistics(x)
     variance = float(stats.variance)
     capped = 0.0 if closure == "mean" else min(variance, variance_cap,
@@ -296,6 +293,8 @@ class DuctClosure:
         self.table = table
         self.walls = friction_walls
         self.gas = solution(mechanism)
+        # Cantera's NASA-7 data, evaluated compiled (no Cantera state per right-hand side)
+        self.species_thermo = SpeciesThermo.from_solution(self.gas)
         species = tuple(self.gas.species_names)
         if tuple(s.upper() for s in table.species) != tuple(s.upper() for s in species):
             raise InputError("table.species", table.species, f"the species of {mechanism}")
@@ -509,16 +508,29 @@ class DuctClosure:
             u, p, T = float(y[0]), float(y[1]), float(y[2])
             mdot_k = y[3:3 + self.n]
             Y = mdot_k / mdot_k.sum()
-            # One Cantera state (T, p, Y clipped at 0) serves the wall friction here and
+            # One state (T, p, Y clipped at 0) serves the wall friction here and
             # the air temperature of ``source`` at the same (T, p, Y) (its enthalpy kept).
-            gas = self.gas
-            gas.TPY = T, p, np.maximum(Y, 0.0)
-            self._clipped_state = (T, p, Y.tobytes(), gas.enthalpy_mass)
-            self.cf = self.walls.mean_cf_from(self.s, u, p, T, gas.cp_mass, gas.cv_mass)
+            cp, cv, h = self._clipped_properties(T, p, Y)
+            self._clipped_state = (T, p, Y.tobytes(), h)
+            self.cf = self.walls.mean_cf_from(self.s, u, p, T, cp, cv)
 
     def friction(self, s: float) -> float:
         """Perimeter-mean Fanning cf at the state last observed [-]."""
         return self.cf
+
+    def compiled_system(self, thermo, area, hydraulic_diameter, friction_coefficient,
+                        wall_heat_flux, streams, constant_pressure, functions):
+        """Build the duct ODEs with ``observe``, ``source`` and ``friction`` in one compiled call.
+
+        :func:`~hyperascent.propulsion.combustor.integrate_duct` asks for it when
+        ``observe`` is its state observer; None where an input is of a kind the
+        kernel does not compile (the Python path then runs). Arguments: those of
+        :func:`~._closure_system.closure_system`.
+        """
+        from hyperascent.propulsion._closure_system import closure_system  # imports this module
+
+        return closure_system(self, thermo, area, hydraulic_diameter, friction_coefficient,
+                              wall_heat_flux, streams, constant_pressure, functions)
 
     def air_temperature_slope(self, T: float, p: float, Y: np.ndarray, Z: float):
         """(T_a [K], dT_a/dh [K kg/J]) of the mean state, at fixed Z (module docstring).
@@ -534,8 +546,24 @@ class DuctClosure:
         state = self._clipped_state
         if state is not None and state[0] == T and state[1] == p and state[2] == Y.tobytes():
             return state[3]  # observe set this very state (walls on)
-        self.gas.TPY = T, p, np.maximum(Y, 0.0)
-        return self.gas.enthalpy_mass
+        return self._clipped_properties(T, p, Y)[2]
+
+    def _clipped_properties(self, T: float, p: float, Y: np.ndarray) -> tuple[float, float, float]:
+        """(cp, cv [J/(kg K)], h [J/kg]) of Cantera's ``TPY = T, p, max(Y, 0)``.
+
+        Compiled (:class:`~hyperascent.gas.species_thermo.SpeciesThermo`: the same
+        NASA-7 sums as Cantera's); a state Cantera would reject (T or the
+        density not positive) is handed to it, to raise its own error.
+        """
+        clipped = np.maximum(Y, 0.0)
+        total = float(clipped.sum())
+        R = float(np.dot(clipped, self.species_thermo.inverse_molar_masses)) / total \
+            if total > 0.0 else math.nan
+        if not (T > 0.0 and p / (R * T) > 0.0):
+            gas = self.gas
+            gas.TPY = T, p, clipped
+            return gas.cp_mass, gas.cv_mass, gas.enthalpy_mass
+        return self.species_thermo.normalised(T, clipped)
 
     def source(self, T: float, p: float, Y: np.ndarray) -> ManifoldSource | np.ndarray:
         """Source of the section-mean composition on the manifold at the observed position.
