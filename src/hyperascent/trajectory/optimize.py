@@ -241,7 +241,7 @@ def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fractio
     levels = checked_count("levels", (21 if free or own_grid else 81) if levels is None
                            else levels, 5 if own_grid else 2)
     if own_turn:
-        _check_own_turn(model, method, solver, free)
+        _check_own_turn(model, method, free)
     if free:
         if method not in ("direct", "dynamic_programming"):
             raise InputError("method", method, "'direct' or 'dynamic_programming' when "
@@ -308,7 +308,7 @@ def _optimize_ascent(model, mach_start, mach_end, dynamic_pressure, fuel_fractio
 OWN_TURN_METHODS = ("direct", "max_acceleration", "constant", "dynamic_programming")
 
 
-def _check_own_turn(model, method: str, solver: str, free: bool) -> None:
+def _check_own_turn(model, method: str, free: bool) -> None:
     """Refuse ``own_turn=True`` where it is not built, naming the reason."""
     if method not in OWN_TURN_METHODS:
         raise InputError("own_turn", True, "False unless method is one of "

@@ -262,7 +262,6 @@ def test_own_turn_constant_is_lowered_to_the_own_turn_envelope_only(max1b):
 @pytest.mark.parametrize(("keyword", "match"), [
     ({"method": "sequential"}, "method is one of"),
     ({"dynamic_pressure": "free", "method": "dynamic_programming"}, "free"),
-    ({"dynamic_pressure": "free", "solver": "ipopt"}, "solver = 'slsqp'"),
     ({"dynamic_pressure": "free", "method": "max_acceleration"}, "free"),
     ({"own_turn": "yes"}, "True or False"),
 ])
