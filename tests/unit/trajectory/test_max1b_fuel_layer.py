@@ -147,63 +147,81 @@ def test_own_turn_trajectories_say_where_the_fit_is_concave_in_the_lift(surrogat
     assert counts[0] >= 20 and 4 <= counts[1] <= 12
 
 
-@pytest.fixture(scope="module")
-def low_q_maps():
-    eleven = load_map(DATA / "max1b_refined_q50-100_mach4.5-7.nc").sel(dynamic_pressure=[50e3])
-    layered = load_map(DATA / "max1b_refined_q50_f0.3-0.7_mach4.5-7.nc")
-    return eleven, layered
+#: Session 26's layers at the corridor's low q: (q [kPa], f = 0.7 points trimmed, interior,
+#: infeasible; the extension against the trims at f = 0.7: RMS, |mean| and worst bounds;
+#: at the reach f = 0.6 against the three-fraction fit: RMS and worst bounds; the 26-node
+#: own-turn optimum's change on the layered map and the bound on its concave nodes).
+LOW_Q_LAYERS = {
+    # measured: 2.46 % RMS, mean −0.73 %, worst +5.8 % (Mach 6, a = 0); 0.97 %, 2.2 %;
+    # 2545.28 -> 2541.63 kg (−0.14 %), concave at 26 -> 5 of 26 nodes
+    50: ((20, 9, 97), (0.027, 0.01, 0.065), (0.011, 0.025), (-1.43e-3, 10)),
+    # measured: 1.74 % RMS, mean −1.26 %, worst −3.75 % (Mach 6, a = 3); 0.70 %, 1.49 %;
+    # 2429.89 -> 2423.53 kg (−0.26 %), concave at 22 -> 5 of 26 nodes
+    55: ((20, 13, 93), (0.02, 0.015, 0.045), (0.008, 0.017), (-2.62e-3, 10)),
+}
 
 
-def test_the_50_kpa_layer_adds_f_07_to_the_refined_50_kpa_line(low_q_maps):
-    """Session 26's layer at 50 kPa: f = 0.3 and 0.5 seeded from the refined map (every
-    variable to the last bit), f = 0.7 new: 20 trimmed, 9 interior, 97 infeasible."""
-    eleven, layered = low_q_maps
+@pytest.fixture(scope="module", params=sorted(LOW_Q_LAYERS))
+def low_q_maps(request):
+    q = request.param
+    eleven = load_map(DATA / "max1b_refined_q50-100_mach4.5-7.nc").sel(
+        dynamic_pressure=[q * 1e3])
+    layered = load_map(DATA / f"max1b_refined_q{q}_f0.3-0.7_mach4.5-7.nc")
+    return q, eleven, layered
+
+
+def test_the_low_q_layers_add_f_07_to_the_refined_lines(low_q_maps):
+    """Session 26's layers at 50 and 55 kPa: f = 0.3 and 0.5 seeded from the refined map
+    (every variable to the last bit), f = 0.7 new, with trims at every Mach number."""
+    q, eleven, layered = low_q_maps
     assert list(layered.fuel_fraction.values) == [0.3, 0.5, 0.7]
     seeded = layered.sel(fuel_fraction=[0.3, 0.5])
     for name in layered.data_vars:
         assert seeded[name].equals(eleven[name]), name
     status = layered.status.sel(fuel_fraction=0.7).values.ravel()
-    assert [int((status == s).sum()) for s in ("trimmed", "interior", "infeasible")] == [
-        20, 9, 97]
+    assert tuple(int((status == s).sum()) for s in ("trimmed", "interior", "infeasible")) \
+        == LOW_Q_LAYERS[q][0]
     trimmed = (layered.status.sel(fuel_fraction=0.7) == "trimmed").sum("acceleration")
-    assert (trimmed >= 2).all()  # at every Mach number
+    assert (trimmed >= 2).all()
 
 
-def test_extension_past_the_top_fraction_at_50_kpa(low_q_maps):
-    """At 50 kPa the 0.3–0.5 surrogate's first-order extension meets the 20 trims at f = 0.7
-    to 2.46 % RMS (mean −0.73 %, worst +5.8 % at Mach 6, a = 0), as at 100 kPa (2.23 %); at
-    the reach, f = 0.6, it meets the 0.3–0.7 surrogate to 0.97 % RMS (worst 2.2 %), more
-    than at 100 kPa (0.36 %): the trims curve more across f at the lower q."""
-    eleven, layered = low_q_maps
+def test_extension_past_the_top_fraction_at_low_q(low_q_maps):
+    """The 0.3–0.5 surrogate's first-order extension against the trims at f = 0.7 (2.46 and
+    1.74 % RMS at 50 and 55 kPa, as at 100 kPa: 2.23 %), and at the reach, f = 0.6, against
+    the 0.3–0.7 surrogate (0.97 and 0.70 % RMS, two to three times the 100 kPa figure of
+    0.36 %: across f the trims curve more at the low q)."""
+    q, eleven, layered = low_q_maps
+    (rms, mean, worst), (reach_rms, reach_worst) = LOW_Q_LAYERS[q][1:3]
     extended = Pricing(Surrogate.from_map(eleven), 1.0, EMPTY)
     three = Surrogate.from_map(layered)
-    status = layered.status.sel(dynamic_pressure=50e3, fuel_fraction=0.7)
-    flow = layered.fuel_mass_flow.sel(dynamic_pressure=50e3, fuel_fraction=0.7)
+    status = layered.status.sel(dynamic_pressure=q * 1e3, fuel_fraction=0.7)
+    flow = layered.fuel_mass_flow.sel(dynamic_pressure=q * 1e3, fuel_fraction=0.7)
     far, reach = [], []
     for mach in layered.mach.values:
         for a in layered.acceleration.values:
             if str(status.sel(mach=mach, acceleration=a).values) != "trimmed":
                 continue
             trim = float(flow.sel(mach=mach, acceleration=a))
-            far.append(float(extended.flow(mach, a, 0.7, 50e3)) / trim - 1.0)
-            reach.append(float(extended.flow(mach, a, 0.6, 50e3))
-                         / float(three.fuel_mass_flow(mach, a, 0.6, 50e3)) - 1.0)
+            far.append(float(extended.flow(mach, a, 0.7, q * 1e3)) / trim - 1.0)
+            reach.append(float(extended.flow(mach, a, 0.6, q * 1e3))
+                         / float(three.fuel_mass_flow(mach, a, 0.6, q * 1e3)) - 1.0)
     far, reach = np.array(far), np.array(reach)
-    assert far.size == 20
-    assert np.sqrt(np.mean(far**2)) < 0.027 and abs(far.mean()) < 0.01
-    assert np.abs(far).max() < 0.065
-    assert np.sqrt(np.mean(reach**2)) < 0.011 and np.abs(reach).max() < 0.025
+    assert far.size == LOW_Q_LAYERS[q][0][0]
+    assert np.sqrt(np.mean(far**2)) < rms and abs(far.mean()) < mean
+    assert np.abs(far).max() < worst
+    assert np.sqrt(np.mean(reach**2)) < reach_rms and np.abs(reach).max() < reach_worst
 
 
-def test_the_50_kpa_layer_makes_the_fit_less_concave_in_the_lift(low_q_maps):
-    """26 nodes, 50 kPa, half tanks, Ipopt: the own-turn optimum burns 2541.63 kg on the
-    0.3–0.7 map against 2545.28 kg on the 0.3–0.5 one (−0.14 %; the map-turn optimum
-    −0.16 %), and the fit is concave in the lift at 5 of 26 nodes instead of all 26."""
-    eleven, layered = low_q_maps
-    runs = [optimize_ascent(Surrogate.from_map(ds), 4.5, 7.0, 50e3, 0.5, nodes=26,
+def test_the_low_q_layers_make_the_fit_less_concave_in_the_lift(low_q_maps):
+    """26 nodes, half tanks, Ipopt: on the 0.3–0.7 map the own-turn optimum burns 0.14 and
+    0.26 % less at 50 and 55 kPa (the map-turn optimum 0.16 and 0.12 % less), and the fit
+    is concave in the lift at 5 of 26 nodes instead of 26 and 22."""
+    q, eleven, layered = low_q_maps
+    change, concave = LOW_Q_LAYERS[q][3]
+    runs = [optimize_ascent(Surrogate.from_map(ds), 4.5, 7.0, q * 1e3, 0.5, nodes=26,
                             own_turn=True, solver="ipopt", starts=4)
             for ds in (eleven, layered)]
-    assert runs[1].fuel_used / runs[0].fuel_used - 1.0 == pytest.approx(-1.43e-3, abs=3e-4)
+    assert runs[1].fuel_used / runs[0].fuel_used - 1.0 == pytest.approx(change, abs=3e-4)
     counts = [int(run.message.split("concave in the lift at ")[1].split(" of ")[0])
               for run in runs]
-    assert counts[0] >= 20 and counts[1] <= 10
+    assert counts[0] >= 20 and counts[1] <= concave
