@@ -158,6 +158,9 @@ LOW_Q_LAYERS = {
     # measured: 1.74 % RMS, mean −1.26 %, worst −3.75 % (Mach 6, a = 3); 0.70 %, 1.49 %;
     # 2429.89 -> 2423.53 kg (−0.26 %), concave at 22 -> 5 of 26 nodes
     55: ((20, 13, 93), (0.02, 0.015, 0.045), (0.008, 0.017), (-2.62e-3, 10)),
+    # measured: 1.80 % RMS, mean −1.27 %, worst −4.66 % (Mach 6.5, a = 1); 0.69 %, 1.41 %;
+    # 2275.85 -> 2273.37 kg (−0.11 %), concave at 21 -> 10 of 26 nodes
+    60: ((23, 15, 88), (0.02, 0.015, 0.055), (0.008, 0.016), (-1.09e-3, 13)),
 }
 
 
@@ -171,7 +174,7 @@ def low_q_maps(request):
 
 
 def test_the_low_q_layers_add_f_07_to_the_refined_lines(low_q_maps):
-    """Session 26's layers at 50 and 55 kPa: f = 0.3 and 0.5 seeded from the refined map
+    """Session 26's layers at 50, 55 and 60 kPa: f = 0.3 and 0.5 seeded from the refined map
     (every variable to the last bit), f = 0.7 new, with trims at every Mach number."""
     q, eleven, layered = low_q_maps
     assert list(layered.fuel_fraction.values) == [0.3, 0.5, 0.7]
@@ -186,10 +189,10 @@ def test_the_low_q_layers_add_f_07_to_the_refined_lines(low_q_maps):
 
 
 def test_extension_past_the_top_fraction_at_low_q(low_q_maps):
-    """The 0.3–0.5 surrogate's first-order extension against the trims at f = 0.7 (2.46 and
-    1.74 % RMS at 50 and 55 kPa, as at 100 kPa: 2.23 %), and at the reach, f = 0.6, against
-    the 0.3–0.7 surrogate (0.97 and 0.70 % RMS, two to three times the 100 kPa figure of
-    0.36 %: across f the trims curve more at the low q)."""
+    """The 0.3–0.5 surrogate's first-order extension against the trims at f = 0.7 (2.46, 1.74
+    and 1.80 % RMS at 50, 55 and 60 kPa, as at 100 kPa: 2.23 %), and at the reach, f = 0.6,
+    against the 0.3–0.7 surrogate (0.97, 0.70 and 0.69 % RMS, about twice the 100 kPa
+    figure of 0.36 % or more: across f the trims curve more at the low q)."""
     q, eleven, layered = low_q_maps
     (rms, mean, worst), (reach_rms, reach_worst) = LOW_Q_LAYERS[q][1:3]
     extended = Pricing(Surrogate.from_map(eleven), 1.0, EMPTY)
@@ -213,9 +216,10 @@ def test_extension_past_the_top_fraction_at_low_q(low_q_maps):
 
 
 def test_the_low_q_layers_make_the_fit_less_concave_in_the_lift(low_q_maps):
-    """26 nodes, half tanks, Ipopt: on the 0.3–0.7 map the own-turn optimum burns 0.14 and
-    0.26 % less at 50 and 55 kPa (the map-turn optimum 0.16 and 0.12 % less), and the fit
-    is concave in the lift at 5 of 26 nodes instead of 26 and 22."""
+    """26 nodes, half tanks, Ipopt: on the 0.3–0.7 map the own-turn optimum burns 0.14, 0.26
+    and 0.11 % less at 50, 55 and 60 kPa (the map-turn optimum 0.16, 0.12 and 0.10 % less),
+    and the fit is concave in the lift at 5, 5 and 10 of 26 nodes instead of 26, 22 and
+    21."""
     q, eleven, layered = low_q_maps
     change, concave = LOW_Q_LAYERS[q][3]
     runs = [optimize_ascent(Surrogate.from_map(ds), 4.5, 7.0, q * 1e3, 0.5, nodes=26,
