@@ -26,6 +26,19 @@ import numpy as np
 
 
 @numba.njit(cache=True)
+def cantera_accepts(T, p, R):
+    """Whether Cantera accepts the state: T > 0 and the density p/(R T) > 0 (NaN fails both).
+
+    R is the gas constant of the mass fractions as given, in any positive multiple of
+    J/(kg K) (only its sign and zero matter); Cantera raises on a state that fails, so the
+    compiled thermo hands those to it.
+    """
+    if R == 0.0:
+        return False
+    return T > 0.0 and p / (R * T) > 0.0
+
+
+@numba.njit(cache=True)
 def species_properties(t_mid, low, high, T):
     """(cp_k/R_u [-], h_k/(R_u T) [-]) of every species at T [K].
 

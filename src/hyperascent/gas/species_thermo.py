@@ -11,13 +11,45 @@ own values, without setting a Cantera state.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
 from hyperascent.errors import InputError
 from hyperascent.gas import _species_kernels as kernels
 
-__all__ = ["SpeciesThermo"]
+__all__ = ["Nasa7", "SpeciesThermo", "nasa7_species"]
+
+
+class Nasa7(NamedTuple):
+    """One species' NASA-7 data as Cantera holds it (``NasaPoly2.coeffs`` and its range)."""
+
+    mid_temperature: float  #: T_mid [K]: the low polynomial applies for T <= T_mid
+    high: np.ndarray  #: a1..a7 above T_mid
+    low: np.ndarray  #: a1..a7 below T_mid
+    fitted_range: tuple  #: (T_min, T_max) of the fits [K]
+    reference_pressure: float  #: [Pa]
+
+
+def nasa7_species(gas, field: str, value) -> list[Nasa7]:
+    """Return each species' NASA-7 data of a ``cantera.Solution``, in its species order.
+
+    Raises
+    ------
+    InputError
+        Naming ``field`` and ``value`` if a species' thermo is not NASA-7 (NasaPoly2).
+    """
+    data = []
+    for species in gas.species():
+        thermo = species.thermo
+        if type(thermo).__name__ != "NasaPoly2":
+            raise InputError(field, value, f"species with NASA-7 thermo data (species "
+                             f"{species.name} uses {type(thermo).__name__})")
+        coeffs = np.asarray(thermo.coeffs, dtype=float)  # T_mid, high a1..7, low a1..7
+        data.append(Nasa7(float(coeffs[0]), coeffs[1:8], coeffs[8:15],
+                          (thermo.min_temp, thermo.max_temp),
+                          float(thermo.reference_pressure)))
+    return data
 
 
 @dataclass(frozen=True, eq=False)
@@ -47,19 +79,11 @@ class SpeciesThermo:
         """Read the data of a ``cantera.Solution`` whose species carry NASA-7 (NasaPoly2) thermo."""
         import cantera
 
-        mids, lows, highs = [], [], []
-        for species in gas.species():
-            if type(species.thermo).__name__ != "NasaPoly2":
-                raise InputError("gas", gas.name, f"species with NASA-7 thermo (species "
-                                 f"{species.name} uses {type(species.thermo).__name__})")
-            coeffs = np.asarray(species.thermo.coeffs, dtype=float)  # T_mid, high a1..7, low a1..7
-            mids.append(coeffs[0])
-            highs.append(coeffs[1:8])
-            lows.append(coeffs[8:15])
+        data = nasa7_species(gas, "gas", gas.name)
         return cls(
-            mid_temperature=np.ascontiguousarray(mids, dtype=float),
-            low=np.ascontiguousarray(lows, dtype=float),
-            high=np.ascontiguousarray(highs, dtype=float),
+            mid_temperature=np.ascontiguousarray([d.mid_temperature for d in data], dtype=float),
+            low=np.ascontiguousarray([d.low for d in data], dtype=float),
+            high=np.ascontiguousarray([d.high for d in data], dtype=float),
             inverse_molar_masses=1.0 / np.asarray(gas.molecular_weights, dtype=float),
             gas_constant=float(cantera.gas_constant),
         )

@@ -39,6 +39,7 @@ from hyperascent.constants import (
 from hyperascent.errors import InputError, require_in_range
 from hyperascent.gas import _tp_kernels as kernels
 from hyperascent.gas.mechanism import solution as mechanism_solution
+from hyperascent.gas.species_thermo import nasa7_species
 
 __all__ = ["TEMPERATURE_RANGE", "ThermallyPerfectGas", "air"]
 
@@ -63,34 +64,23 @@ def _mechanism_data(mechanism: str, thermo_data: str | None = DEFAULT_THERMO_DAT
         union of all species' mid temperatures).
     """
     gas = mechanism_solution(mechanism, thermo_data)
-    species = gas.species()
     molar_masses = np.asarray(gas.molecular_weights, dtype=float) * 1e-3
-    mids, lows, highs, ranges, pressures = [], [], [], [], set()
-    for sp in species:
-        thermo = sp.thermo
-        if type(thermo).__name__ != "NasaPoly2":
-            raise InputError(
-                "mechanism", mechanism,
-                f"species with NASA-7 thermo data (species {sp.name} uses "
-                f"{type(thermo).__name__})",
-            )
-        coeffs = np.asarray(thermo.coeffs, dtype=float)
-        mids.append(coeffs[0])
-        highs.append(coeffs[1:8])
-        lows.append(coeffs[8:15])
-        ranges.append((thermo.min_temp, thermo.max_temp))
-        pressures.add(float(thermo.reference_pressure))
+    data = nasa7_species(gas, "mechanism", mechanism)
+    mids, lows, highs = ([d.mid_temperature for d in data], [d.low for d in data],
+                         [d.high for d in data])
+    ranges = [d.fitted_range for d in data]
+    pressures = {d.reference_pressure for d in data}
     if len(pressures) != 1:
         raise InputError("mechanism", mechanism, "one reference pressure for all species")
     breakpoints = np.unique(np.asarray(mids))
     edges = np.concatenate(([0.0], breakpoints, [np.inf]))
     # Representative temperature of each mixture interval (any interior point).
     probes = [0.5 * (lo + hi) if np.isfinite(hi) else lo + 1.0 for lo, hi in pairwise(edges)]
-    coefficients = np.empty((len(species), len(probes), 7))
-    for k in range(len(species)):
+    coefficients = np.empty((len(data), len(probes), 7))
+    for k in range(len(data)):
         for i, t in enumerate(probes):
             coefficients[k, i] = lows[k] if t <= mids[k] else highs[k]
-    names = tuple(sp.name for sp in species)
+    names = tuple(gas.species_names)
     return names, molar_masses, breakpoints, coefficients, np.asarray(ranges), pressures.pop()
 
 

@@ -25,7 +25,11 @@ import math
 import numba
 import numpy as np
 
-from hyperascent.gas._species_kernels import normalised_state, unnormalised_state
+from hyperascent.gas._species_kernels import (
+    cantera_accepts,
+    normalised_state,
+    unnormalised_state,
+)
 from hyperascent.propulsion._engine_closure import _mean_cf
 from hyperascent.propulsion._field_weights_kernel import pairwise_sum
 from hyperascent.propulsion._flamelet_kernel import (
@@ -95,21 +99,13 @@ def _part(data, offsets, i):
 
 
 @numba.njit(cache=True)
-def accepted(T, p, R):
-    """Whether Cantera accepts the state: T > 0 and density p/(R T) > 0 (NaN fails)."""
-    if R == 0.0:
-        return False
-    return T > 0.0 and p / (R * T) > 0.0
-
-
-@numba.njit(cache=True)
 def _clipped(data, offsets, T, p, Y):
     """(cp, cv [J/(kg K)], h [J/kg], accepted) of Cantera's ``TPY = T, p, max(Y, 0)``."""
     inv_w = _part(data, offsets, _INVERSE_MOLAR_MASSES)
     clipped = np.maximum(Y, 0.0)
     total = pairwise_sum(clipped)
     R = np.dot(clipped, inv_w) / total if total > 0.0 else math.nan
-    if not (T > 0.0 and p / (R * T) > 0.0):
+    if not cantera_accepts(T, p, R):
         return 0.0, 0.0, 0.0, False
     n = inv_w.size
     cp, cv, h = normalised_state(
@@ -180,7 +176,7 @@ def closure_derivatives(s, y, data, offsets, flags, weights, h2o_eq, rate_table,
     # the thermo (CanteraThermo.evaluate)
     gas_constant = reals[GAS_CONSTANT]
     R = gas_constant * np.dot(Y, inv_w)
-    if not accepted(T, p, R):
+    if not cantera_accepts(T, p, R):
         return nothing, 0.0, False, False, False, cf
     cp, h_k, _ = unnormalised_state(
         _part(data, offsets, _MID_TEMPERATURE),
@@ -275,7 +271,7 @@ def frozen_mach(y, data, offsets, t_low, t_high):
     Y = mdot_k / pairwise_sum(mdot_k)
     gas_constant = reals[GAS_CONSTANT]
     R = gas_constant * np.dot(Y, inv_w)
-    if not accepted(T, p, R):
+    if not cantera_accepts(T, p, R):
         return 0.0, False
     cp, _, _ = unnormalised_state(
         _part(data, offsets, _MID_TEMPERATURE),

@@ -219,10 +219,6 @@ class ClosureSystem(Quasi1DSystem):
             self.manifold = True
         return out, mach2
 
-    def __call__(self, s: float, y: np.ndarray) -> np.ndarray:
-        """dy/ds [SI per metre] (the solver's right-hand side)."""
-        return self.derivatives(s, y)[0]
-
     def mach(self, y: np.ndarray) -> float:
         """Frozen Mach number of state y [-] (:meth:`Quasi1DSystem.mach`, compiled)."""
         mach, ok = kernel.frozen_mach(np.ascontiguousarray(y, dtype=float), self._data,

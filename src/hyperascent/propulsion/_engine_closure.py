@@ -159,6 +159,7 @@ from hyperascent.constants import (
 )
 from hyperascent.errors import InputError, require_in_range
 from hyperascent.gas._friction_kernels import van_driest_ii_cf_scalar
+from hyperascent.gas._species_kernels import cantera_accepts
 from hyperascent.gas.mechanism import solution
 from hyperascent.gas.species_thermo import SpeciesThermo
 from hyperascent.propulsion._field_weights_kernel import field_weights
@@ -559,7 +560,7 @@ class DuctClosure:
         total = float(clipped.sum())
         R = float(np.dot(clipped, self.species_thermo.inverse_molar_masses)) / total \
             if total > 0.0 else math.nan
-        if not (T > 0.0 and p / (R * T) > 0.0):
+        if not cantera_accepts(T, p, R):
             gas = self.gas
             gas.TPY = T, p, clipped
             return gas.cp_mass, gas.cv_mass, gas.enthalpy_mass

@@ -90,6 +90,7 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
+from hyperascent.gas._species_kernels import cantera_accepts
 from hyperascent.gas.species_thermo import SpeciesThermo
 from hyperascent.gas.thermo import TEMPERATURE_RANGE, ThermallyPerfectGas
 
@@ -153,7 +154,7 @@ class CanteraThermo:
         dY/dt is an array, or the :class:`ManifoldSource` a closure returned.
         """
         R = self.universal_gas_constant * float(np.dot(Y, self.inverse_molar_masses))
-        if self.source_terms is None or not _accepted(T, p, R):
+        if self.source_terms is None or not cantera_accepts(T, p, R):
             # Cantera's kinetics need its state; a state it rejects raises its own error
             self._set(T, p, Y)
             gas = self.gas
@@ -192,17 +193,6 @@ class CanteraThermo:
         gas.HP = h + 0.5 * u * u, p
         T0, s1 = gas.T, gas.entropy_mass
         return float(T0), float(p * np.exp((s1 - s0) / R))
-
-
-def _accepted(T: float, p: float, R: float) -> bool:
-    """Whether Cantera accepts the state: T > 0 and density p/(R T) > 0 (NaN fails both).
-
-    R = R_u sum_k Y_k/W_k [J/(kg K)] of the mass fractions as given; Cantera
-    raises on a state that fails, so the compiled thermo hands those to it.
-    """
-    if R == 0.0:
-        return False
-    return T > 0.0 and p / (R * T) > 0.0
 
 
 class FrozenThermo:
