@@ -195,18 +195,26 @@ def solve(mach: float, viscous: bool):
 
 
 #: Ours against H&P with eta_b = the energy-equivalent heat release (module notes): the
-#: cycle reproduces our station 5 to 1e-5 and our I_sp to +0.7 ... +2.5 % (the remainder
+#: cycle reproduces our station 5 to 1e-5 and our I_sp to +0.3 ... +1.6 % (the remainder
 #: is the nozzle: trailing-edge fan momentum, the exit's non-uniformity, docs/nozzle.md).
 ENERGY_TOLERANCE = 0.04
 #: Ours against H&P with eta_b = our combustion efficiency (Y_H2O over complete). The
 #: radicals at station 5 (H, O, OH: positive, on the chemistry table's manifold) hold
-#: formation enthalpy, so our heat release eta_q is 0.02-0.075 below eta_c, worth
-#: 2-19 % of I_sp (most at Mach 12, where the I_sp is a small difference); measured
-#: -2.2 ... -18.7 %.
+#: formation enthalpy, so our heat release eta_q is 0.025-0.08 below eta_c, worth
+#: 3-17 % of I_sp (most at Mach 12, where the I_sp is a small difference); measured
+#: -2.7 ... -17.2 %.
 COMBUSTION_TOLERANCE = 0.22
-#: Our wall-force thrust against the fluxes of our own control volume (same drags):
-#: measured +0.2 ... +1.2 %.
-CONTROL_VOLUME_TOLERANCE = 0.02
+#: Our wall-force thrust against the fluxes of our own control volume (same drags), as a
+#: fraction of the exit's gauge momentum flux I7 - p0 A7. The inlet closes by construction
+#: (its spillage drag is defined from it) and the duct to the ODE tolerance (< 1 N); what
+#: is left is the nozzle tracker's exit plane at the force settings (waves weaker than
+#: min_strength = 1e-3 dropped: 6e-4 of the mass flux lost at Mach 12; 8 waves a fan, each
+#: discrete isentropic wave off in momentum by O(dp^3)). That error scales with the fluxes,
+#: not with the net thrust: measured 0.004, 0.04 and 0.11 % of I7 - p0 A7 at Mach 8, 10 and
+#: 12 with friction (+0.03, +0.56 and +2.97 % of the thrust, which at Mach 12 is 3.8 % of
+#: the flux). Refining the tracker takes it away and leaves the walls' force where it is
+#: (test_control_volume_residual_is_the_nozzle_trackers).
+CONTROL_VOLUME_TOLERANCE = 2e-3
 
 
 def check_against_heiser_pratt(engine, c: EngineComponents) -> None:
@@ -226,8 +234,8 @@ def check_against_heiser_pratt(engine, c: EngineComponents) -> None:
     assert engine.nozzle.entrance_fluxes["mass"] == pytest.approx(
         engine.combustor.profiles.mass_flow[-1], rel=1e-5)
     # momentum closure of our engine as one control volume
-    assert engine.thrust == pytest.approx(control_volume_thrust(c),
-                                          rel=CONTROL_VOLUME_TOLERANCE)
+    assert abs(engine.thrust - control_volume_thrust(c)) \
+        <= CONTROL_VOLUME_TOLERANCE * c.exit_thrust_flux
     # the specific impulse of H&P's cycle with our components
     assert engine.specific_impulse == pytest.approx(
         installed(c, c.heat_release_efficiency), rel=ENERGY_TOLERANCE)
@@ -259,22 +267,47 @@ def test_engine_against_heiser_pratt_mach_10(mach_10):
     assert 0.0 < c.inputs.friction < 0.2 and c.wall_friction_drag > 0.0
 
 
-#: Known failure: since the session-4 MAX-1A nozzle (commit 03f469a, 6-deg cowl) our
-#: wall-force thrust exceeds the control-volume fluxes by 3.0 % at Mach 12 with friction
-#: (tolerance 2 %; +0.2 to +1.2 % before); strict, so a fix shows.
-MACH_12_FRICTION = pytest.mark.xfail(strict=True, reason="Mach 12 viscous momentum closure "
-                                     "3.0 % since 03f469a (docs/status.md)")
-
-
 @pytest.mark.slow
 @pytest.mark.parametrize(("mach", "viscous"), [
-    (8.0, True), (8.0, False), (10.0, True), (10.0, False),
-    pytest.param(12.0, True, marks=MACH_12_FRICTION), (12.0, False)])
+    (8.0, True), (8.0, False), (10.0, True), (10.0, False), (12.0, True), (12.0, False)])
 def test_engine_against_heiser_pratt(mach, viscous):
     engine, c = solve(mach, viscous)
     check_against_heiser_pratt(engine, c)
     if not viscous:
         assert abs(c.inputs.friction) < 1e-3 and abs(c.wall_friction_drag) < 1.0
+
+
+def _nozzle_residual(nozzle) -> float:
+    """The nozzle's pressure force [N] (body x) less its fluxes' (I5 - pA5) - (I7 - pA7)."""
+    inflow, outflow, p_amb = nozzle.entrance_fluxes, nozzle.exit_fluxes, nozzle.ambient_pressure
+    friction = sum(s.friction_force_b[0] for s in nozzle.surfaces.values())
+    flux_force_t = ((inflow["momentum_x"] - p_amb * inflow["height"])
+                    - (outflow["momentum_x"] - p_amb * outflow["height"]))
+    return float(nozzle.force_b[0] - friction + flux_force_t)   # F_x_b = -F_x_t
+
+
+@pytest.mark.slow
+def test_control_volume_residual_is_the_nozzle_trackers():
+    """Mach 12 with friction, where the control volume misses our thrust by most (+2.97 %, 939 N):
+    the whole of it is the nozzle's exit plane (walls against fluxes: 938 N), and the tracker
+    refined (32 waves a fan, waves to 1e-5) closes it to 26 N (0.08 % of the thrust) and the
+    mass flux to 3e-6 (6e-4 at the force settings), while the walls' force moves by 23 N
+    (0.07 % of the thrust). The thrust is the walls'; the fluxes are the coarser measure."""
+    from hyperascent.propulsion.nozzle import solve_nozzle
+
+    engine, c = solve(12.0, True)
+    residual = engine.thrust - control_volume_thrust(c)
+    assert residual > 0.02 * engine.thrust
+    assert _nozzle_residual(engine.nozzle) == pytest.approx(residual, abs=2e-4 * engine.thrust)
+    duct, coarse = engine.combustor, engine.nozzle
+    refined = solve_nozzle(ha.Vehicle.from_preset("max1a").flowpath, duct.station_5,
+                           duct.gas_5, coarse.ambient_pressure, fan_waves=32,
+                           min_strength=1e-5)
+    assert abs(_nozzle_residual(refined)) < 2e-3 * engine.thrust
+    assert coarse.exit_fluxes["mass"] / coarse.entrance_fluxes["mass"] - 1.0 < -1e-4
+    assert refined.exit_fluxes["mass"] == pytest.approx(refined.entrance_fluxes["mass"],
+                                                        rel=1e-5)
+    assert refined.force_b[0] == pytest.approx(coarse.force_b[0], abs=2e-3 * engine.thrust)
 
 
 def table_rows(mach: float, viscous: bool) -> tuple[str, str]:
@@ -290,7 +323,8 @@ def table_rows(mach: float, viscous: bool) -> tuple[str, str]:
                   f"{i.burner_efficiency:.3f}", f"{c.heat_release_efficiency:.3f}",
                   f"{i.friction:.4f}", f"{i.area_ratio:.2f}", f"{i.wall_pressure_ratio:.2f}",
                   f"{i.expansion_efficiency:.3f}", f"{c.exit_pressure / i.pressure_0:.2f}", *kn,
-                  f"{engine.thrust / control_volume_thrust(c) - 1:+.1%}"]
+                  f"{engine.thrust / control_volume_thrust(c) - 1:+.1%}",
+                  f"{(engine.thrust - control_volume_thrust(c)) / c.exit_thrust_flux:+.3%}"]
     isp = [*head, *(f"{v:.0f}" for v in b.values()), f"{engine.specific_impulse:.0f}",
            f"{engine.specific_impulse / b['installation'] - 1:+.1%}", f"{hp_heat:.0f}",
            f"{engine.specific_impulse / hp_heat - 1:+.1%}"]
