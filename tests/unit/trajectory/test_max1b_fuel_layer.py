@@ -147,25 +147,30 @@ def test_own_turn_trajectories_say_where_the_fit_is_concave_in_the_lift(surrogat
     assert counts[0] >= 20 and 4 <= counts[1] <= 12
 
 
-#: Session 26's layers at the corridor's low q: (q [kPa], f = 0.7 points trimmed, interior,
+#: The layers below 100 kPa (sessions 26-27): (q [kPa], f = 0.7 points trimmed, interior,
 #: infeasible; the extension against the trims at f = 0.7: RMS, |mean| and worst bounds;
 #: at the reach f = 0.6 against the three-fraction fit: RMS and worst bounds; the 26-node
-#: own-turn optimum's change on the layered map and the bound on its concave nodes).
-LOW_Q_LAYERS = {
+#: own-turn optimum's change on the layered map, and bounds on its nodes where the fit is
+#: concave in the lift: at least so many on the 0.3-0.5 map, at most so many on the layer).
+LAYERS = {
     # measured: 2.46 % RMS, mean −0.73 %, worst +5.8 % (Mach 6, a = 0); 0.97 %, 2.2 %;
     # 2545.28 -> 2541.63 kg (−0.14 %), concave at 26 -> 5 of 26 nodes
-    50: ((20, 9, 97), (0.027, 0.01, 0.065), (0.011, 0.025), (-1.43e-3, 10)),
+    50: ((20, 9, 97), (0.027, 0.01, 0.065), (0.011, 0.025), (-1.43e-3, 24, 10)),
     # measured: 1.74 % RMS, mean −1.26 %, worst −3.75 % (Mach 6, a = 3); 0.70 %, 1.49 %;
     # 2429.89 -> 2423.53 kg (−0.26 %), concave at 22 -> 5 of 26 nodes
-    55: ((20, 13, 93), (0.02, 0.015, 0.045), (0.008, 0.017), (-2.62e-3, 10)),
+    55: ((20, 13, 93), (0.02, 0.015, 0.045), (0.008, 0.017), (-2.62e-3, 20, 10)),
     # measured: 1.80 % RMS, mean −1.27 %, worst −4.66 % (Mach 6.5, a = 1); 0.69 %, 1.41 %;
     # 2275.85 -> 2273.37 kg (−0.11 %), concave at 21 -> 10 of 26 nodes
-    60: ((23, 15, 88), (0.02, 0.015, 0.055), (0.008, 0.016), (-1.09e-3, 13)),
+    60: ((23, 15, 88), (0.02, 0.015, 0.055), (0.008, 0.016), (-1.09e-3, 19, 13)),
+    # session 27 (the same run resumed): measured 1.90 % RMS, mean −1.16 %, worst −4.32 %
+    # (Mach 6.5, a = 1); 0.69 %, 1.94 %; 2177.61 -> 2173.79 kg (−0.18 %), concave at
+    # 14 -> 5 of 26 nodes
+    65: ((27, 17, 82), (0.021, 0.015, 0.05), (0.008, 0.022), (-1.75e-3, 12, 8)),
 }
 
 
-@pytest.fixture(scope="module", params=sorted(LOW_Q_LAYERS))
-def low_q_maps(request):
+@pytest.fixture(scope="module", params=sorted(LAYERS))
+def layer_maps(request):
     q = request.param
     eleven = load_map(DATA / "max1b_refined_q50-100_mach4.5-7.nc").sel(
         dynamic_pressure=[q * 1e3])
@@ -173,28 +178,28 @@ def low_q_maps(request):
     return q, eleven, layered
 
 
-def test_the_low_q_layers_add_f_07_to_the_refined_lines(low_q_maps):
-    """Session 26's layers at 50, 55 and 60 kPa: f = 0.3 and 0.5 seeded from the refined map
-    (every variable to the last bit), f = 0.7 new, with trims at every Mach number."""
-    q, eleven, layered = low_q_maps
+def test_the_layers_add_f_07_to_the_refined_lines(layer_maps):
+    """The layers below 100 kPa (LAYERS): f = 0.3 and 0.5 seeded from the refined map (every
+    variable to the last bit), f = 0.7 new, with trims at every Mach number."""
+    q, eleven, layered = layer_maps
     assert list(layered.fuel_fraction.values) == [0.3, 0.5, 0.7]
     seeded = layered.sel(fuel_fraction=[0.3, 0.5])
     for name in layered.data_vars:
         assert seeded[name].equals(eleven[name]), name
     status = layered.status.sel(fuel_fraction=0.7).values.ravel()
     assert tuple(int((status == s).sum()) for s in ("trimmed", "interior", "infeasible")) \
-        == LOW_Q_LAYERS[q][0]
+        == LAYERS[q][0]
     trimmed = (layered.status.sel(fuel_fraction=0.7) == "trimmed").sum("acceleration")
     assert (trimmed >= 2).all()
 
 
-def test_extension_past_the_top_fraction_at_low_q(low_q_maps):
-    """The 0.3–0.5 surrogate's first-order extension against the trims at f = 0.7 (2.46, 1.74
-    and 1.80 % RMS at 50, 55 and 60 kPa, as at 100 kPa: 2.23 %), and at the reach, f = 0.6,
-    against the 0.3–0.7 surrogate (0.97, 0.70 and 0.69 % RMS, about twice the 100 kPa
-    figure of 0.36 % or more: across f the trims curve more at the low q)."""
-    q, eleven, layered = low_q_maps
-    (rms, mean, worst), (reach_rms, reach_worst) = LOW_Q_LAYERS[q][1:3]
+def test_extension_past_the_top_fraction_below_100_kpa(layer_maps):
+    """The 0.3–0.5 surrogate's first-order extension against the trims at f = 0.7 (1.7–2.5 %
+    RMS below 100 kPa, as at 100 kPa: 2.23 %; LAYERS), and at the reach, f = 0.6, against the
+    0.3–0.7 surrogate (0.69–0.97 % RMS, about twice the 100 kPa figure of 0.36 % or more:
+    across f the trims curve more below 100 kPa)."""
+    q, eleven, layered = layer_maps
+    (rms, mean, worst), (reach_rms, reach_worst) = LAYERS[q][1:3]
     extended = Pricing(Surrogate.from_map(eleven), 1.0, EMPTY)
     three = Surrogate.from_map(layered)
     status = layered.status.sel(dynamic_pressure=q * 1e3, fuel_fraction=0.7)
@@ -209,23 +214,23 @@ def test_extension_past_the_top_fraction_at_low_q(low_q_maps):
             reach.append(float(extended.flow(mach, a, 0.6, q * 1e3))
                          / float(three.fuel_mass_flow(mach, a, 0.6, q * 1e3)) - 1.0)
     far, reach = np.array(far), np.array(reach)
-    assert far.size == LOW_Q_LAYERS[q][0][0]
+    assert far.size == LAYERS[q][0][0]
     assert np.sqrt(np.mean(far**2)) < rms and abs(far.mean()) < mean
     assert np.abs(far).max() < worst
     assert np.sqrt(np.mean(reach**2)) < reach_rms and np.abs(reach).max() < reach_worst
 
 
-def test_the_low_q_layers_make_the_fit_less_concave_in_the_lift(low_q_maps):
-    """26 nodes, half tanks, Ipopt: on the 0.3–0.7 map the own-turn optimum burns 0.14, 0.26
-    and 0.11 % less at 50, 55 and 60 kPa (the map-turn optimum 0.16, 0.12 and 0.10 % less),
-    and the fit is concave in the lift at 5, 5 and 10 of 26 nodes instead of 26, 22 and
-    21."""
-    q, eleven, layered = low_q_maps
-    change, concave = LOW_Q_LAYERS[q][3]
+def test_the_layers_make_the_fit_less_concave_in_the_lift(layer_maps):
+    """26 nodes, half tanks, Ipopt: on the 0.3–0.7 map the own-turn optimum burns 0.11–0.26 %
+    less below 100 kPa (the map-turn optimum 0.10–0.16 % less), and the fit is concave in
+    the lift at fewer of its 26 nodes (5, 5, 10 and 5 at 50, 55, 60 and 65 kPa instead of
+    26, 22, 21 and 14; LAYERS)."""
+    q, eleven, layered = layer_maps
+    change, concave_before, concave_after = LAYERS[q][3]
     runs = [optimize_ascent(Surrogate.from_map(ds), 4.5, 7.0, q * 1e3, 0.5, nodes=26,
                             own_turn=True, solver="ipopt", starts=4)
             for ds in (eleven, layered)]
     assert runs[1].fuel_used / runs[0].fuel_used - 1.0 == pytest.approx(change, abs=3e-4)
     counts = [int(run.message.split("concave in the lift at ")[1].split(" of ")[0])
               for run in runs]
-    assert counts[0] >= 20 and counts[1] <= concave
+    assert counts[0] >= concave_before and counts[1] <= concave_after
