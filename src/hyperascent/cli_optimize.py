@@ -100,6 +100,9 @@ def _checked(args) -> dict:
     if args.own_turn and q == "free" and args.no_climb_gravity:
         raise OptimizeCommandError("--own-turn with --no-climb-gravity: the own-turn free path "
                                    "prices its own flight-path angle, and its gravity with it")
+    if not (math.isfinite(args.envelope_margin) and args.envelope_margin >= 0.0):
+        raise OptimizeCommandError(f"--envelope-margin {args.envelope_margin:g}: an "
+                                   "acceleration >= 0 m/s^2")
     if args.no_climb_gravity and q != "free":
         raise OptimizeCommandError("--no-climb-gravity: only with --q-kpa free (at a constant "
                                    "q the path climbs as the map's trims did)")
@@ -227,6 +230,10 @@ def _free_altitude_runs(surrogate, mach_start, mach_end, args, bounds):
 def _command_optimize(args: argparse.Namespace) -> None:
     checked = _checked(args)
     surrogate = _surrogate(args)
+    if args.envelope_margin > 0.0:
+        from hyperascent.trajectory.margin import EnvelopeMargin
+
+        surrogate = EnvelopeMargin(surrogate, args.envelope_margin)
     mach_start, mach_end = checked["mach"] or tuple(surrogate.mach_range)
     q = surrogate.dynamic_pressure_range[0] if checked["q"] is None else checked["q"]
     if q == "free":
@@ -329,14 +336,17 @@ def _write_and_print(args, surrogate, mach_start, mach_end, q, rows, best, metho
     if args.json:
         payload = {"mach": [mach_start, mach_end], "dynamic_pressure_pa": q,
                    "fuel_fraction_start": args.fuel, "provenance": dict(surrogate.provenance),
+                   "envelope_margin_m_s2": args.envelope_margin,
                    "results": rows, "out": args.out}
         if node_study is not None:
             payload["node_convergence"] = {k: v for k, v in node_study.items() if k != "table"}
         print(json.dumps(payload, indent=2, default=str))
         return
     where = "free altitude" if q == "free" else f"q = {q / 1e3:g} kPa"
+    margin = (f", {args.envelope_margin:g} m/s^2 below the map's envelope"
+              if args.envelope_margin > 0.0 else "")
     print(f"Mach {mach_start:g} -> {mach_end:g} at {where}, "
-          f"tanks {args.fuel:.0%} full ({args.nodes} nodes)")
+          f"tanks {args.fuel:.0%} full ({args.nodes} nodes{margin})")
     width = max(32, *(len(row["method"]) for row in rows))
     balanced = any("normal_balance_fuel_kg" in row for row in rows)
     header = f" {'with turns [kg]':>15s}" if balanced else ""
@@ -443,6 +453,10 @@ def add_optimize_parser(subparsers, parser_class=None) -> argparse.ArgumentParse
                         help="also optimise the first method at these node counts and print "
                         "the change, the observed order and Richardson's error estimate "
                         "(e.g. 26,51,101)")
+    parser.add_argument("--envelope-margin", type=float, default=0.0, metavar="A",
+                        help="keep every schedule this acceleration [m/s^2] below the map's "
+                        "envelope (a reserve: between the map's lines the vehicle's own "
+                        "limit can lie below the interpolated one; default 0)")
     parser.add_argument("--scram-only", action="store_true",
                         help="treat ram-mode points of the map as infeasible")
     parser.add_argument("--out", metavar="FILE",

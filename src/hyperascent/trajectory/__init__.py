@@ -11,6 +11,8 @@
   rising node counts with the observed order and Richardson's estimate of the error;
 - :mod:`~hyperascent.trajectory.simulate`: :func:`simulate`, a schedule flown in
   time with the full vehicle model, trimming along the way;
+- :mod:`~hyperascent.trajectory.margin`: :class:`EnvelopeMargin`, a model whose
+  envelope keeps an acceleration margin below another's;
 - :mod:`~hyperascent.trajectory.normal_balance`: :func:`normal_balance`, a schedule's
   nodes priced at the map points that hold their own turns (the lift a path's
   γ̇ needs beyond the map's constant-q climb).
@@ -20,6 +22,7 @@ from __future__ import annotations
 
 from hyperascent.trajectory.convergence import NodeConvergence, node_convergence
 from hyperascent.trajectory.fuel import FuelHistory, fuel_history, fuel_used, segment_times
+from hyperascent.trajectory.margin import EnvelopeMargin
 from hyperascent.trajectory.normal_balance import NormalBalance, normal_balance
 from hyperascent.trajectory.optimize import METHODS, optimize_ascent
 from hyperascent.trajectory.protocol import FuelFlowModel
@@ -29,6 +32,7 @@ from hyperascent.trajectory.surrogate import FitError, Surrogate
 
 __all__ = [
     "METHODS",
+    "EnvelopeMargin",
     "FitError",
     "FuelFlowModel",
     "FuelHistory",

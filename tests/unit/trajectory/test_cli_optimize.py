@@ -97,6 +97,7 @@ def test_human_output_is_a_table(map_file, capsys):
     (["--mach", "9:7"], ["--mach 9:7", "START < END"]),
     (["--accel", "0"], ["--accel 0", "> 0"]),
     (["--nodes", "1"], ["--nodes 1", "at least 2"]),
+    (["--envelope-margin", "-1"], ["--envelope-margin -1", ">= 0 m/s^2"]),
 ])
 def test_bad_values_are_one_line_before_any_file_is_read(args, words, capsys, tmp_path):
     status = cli.main(["optimize", "--map", str(tmp_path / "none.nc"), *args])
@@ -105,6 +106,25 @@ def test_bad_values_are_one_line_before_any_file_is_read(args, words, capsys, tm
     assert len(err.strip().splitlines()) == 1
     for word in words:
         assert word in err
+
+
+def test_envelope_margin_lowers_the_maximum_acceleration_schedule(map_file, capsys, tmp_path):
+    """--envelope-margin 0.5: the maximum-acceleration schedule flies 0.5 m/s² below the
+    map's envelope at every node, and so takes longer."""
+    import xarray as xr
+
+    paths = {m: tmp_path / f"max{m}.nc" for m in ("0", "0.5")}
+    rows = {m: run_json(capsys, "--map", str(map_file), "--method", "max_acceleration",
+                        "--nodes", "11", "--envelope-margin", m, "--out", str(paths[m]))
+            for m in paths}
+    assert rows["0.5"]["envelope_margin_m_s2"] == 0.5
+    with xr.open_dataset(paths["0"]) as full, xr.open_dataset(paths["0.5"]) as kept:
+        np.testing.assert_allclose(kept.acceleration, full.acceleration - 0.5, atol=1e-9)
+    times = {m: rows[m]["results"][0]["time_s"] for m in rows}
+    assert times["0.5"] > times["0"]
+    assert cli.main(["optimize", "--map", str(map_file), "--method", "max_acceleration",
+                     "--envelope-margin", "0.5"]) == 0
+    assert "0.5 m/s^2 below the map's envelope" in capsys.readouterr().out
 
 
 def test_a_missing_map_names_the_option(capsys, tmp_path):

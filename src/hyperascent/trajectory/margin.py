@@ -1,0 +1,110 @@
+"""A fuel-flow model whose feasible envelope keeps a margin below another's.
+
+An operating map resolves each line's envelope to its refined step (the largest trimmed
+acceleration lies within half a step of the vehicle's limit, `docs/maps.md`), and the
+surrogate interpolates the line tops across Mach number, fuel fraction and q
+(:meth:`~hyperascent.trajectory.surrogate.Surrogate.max_acceleration`). Between the
+lines the vehicle's own limit can lie below that interpolation (MAX-1B, 100 kPa: 0.4
+m/s² at Mach 4.72, where the engine has no steady solution; docs/models/trajectory.md),
+so a schedule that rides the interpolated envelope, as minimum-fuel schedules do, can
+ask for an acceleration the vehicle cannot trim.
+
+:class:`EnvelopeMargin` is the same model with a_max lowered by a constant acceleration
+margin Δa [m/s²]: an engineer's reserve of specific excess power, chosen by the user
+(default none anywhere in the package), not fitted to anything. Every optimiser reads the
+envelope through ``max_acceleration``, so every method, constant q or free, map turn or
+own turn, keeps the margin.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from hyperascent.errors import InputError
+from hyperascent.trajectory.protocol import FuelFlowModel
+
+__all__ = ["EnvelopeMargin"]
+
+
+class EnvelopeMargin:
+    """``model`` with its envelope a_max(M, f, q) lowered by ``margin`` [m/s²].
+
+    Parameters
+    ----------
+    model : FuelFlowModel
+        The fuel-flow model (e.g. a :class:`~hyperascent.trajectory.surrogate.Surrogate`).
+        Its fuel flow and every other attribute are used unchanged.
+    margin : float
+        Acceleration margin Δa kept below the model's envelope [m/s²], >= 0 and finite.
+
+    Notes
+    -----
+    ``max_acceleration`` returns a_max − Δa (by mode too, with ``mode=``), NaN where the
+    model's is NaN; where a_max − Δa falls below the model's lowest acceleration the point
+    is infeasible. The fuel flow is the model's: the margin constrains the schedule, it
+    does not change what a trimmed point burns.
+    """
+
+    def __init__(self, model: FuelFlowModel, margin: float):
+        if not isinstance(model, FuelFlowModel):
+            raise InputError("model", type(model).__name__,
+                             "an object with the FuelFlowModel attributes and methods")
+        try:
+            value = float(margin)
+        except (TypeError, ValueError):
+            value = math.nan
+        if not (math.isfinite(value) and value >= 0.0):
+            raise InputError("margin", margin, ">= 0 m/s^2 (finite)")
+        self.model = model
+        self.margin = value
+
+    @property
+    def fuel_capacity(self) -> float:
+        """Fuel mass of full tanks [kg], the model's."""
+        return self.model.fuel_capacity
+
+    @property
+    def mach_range(self) -> tuple[float, float]:
+        """(lowest, highest) Mach number [-], the model's."""
+        return self.model.mach_range
+
+    @property
+    def dynamic_pressure_range(self) -> tuple[float, float]:
+        """(lowest, highest) dynamic pressure [Pa], the model's."""
+        return self.model.dynamic_pressure_range
+
+    def fuel_mass_flow(self, mach, acceleration, fuel_fraction, dynamic_pressure
+                       ) -> np.ndarray:
+        """Fuel mass flow mdot_f(M, a, f, q) [kg/s], the model's."""
+        return self.model.fuel_mass_flow(mach, acceleration, fuel_fraction, dynamic_pressure)
+
+    def fuel_mass_flow_gradient(self, mach, acceleration, fuel_fraction, dynamic_pressure):
+        """Return the model's partials of mdot_f: d/dM, d/da, d/df, d/dq."""
+        return self.model.fuel_mass_flow_gradient(mach, acceleration, fuel_fraction,
+                                                  dynamic_pressure)
+
+    def max_acceleration(self, mach, fuel_fraction, dynamic_pressure, **options
+                         ) -> np.ndarray:
+        """Return the model's largest trimmed acceleration less the margin, a_max − Δa [m/s²].
+
+        ``options`` (e.g. a surrogate's ``mode=``) go to the model's ``max_acceleration``.
+        """
+        top = self.model.max_acceleration(mach, fuel_fraction, dynamic_pressure, **options)
+        return np.asarray(top, dtype=float) - self.margin
+
+    def feasible(self, mach, acceleration, fuel_fraction, dynamic_pressure) -> np.ndarray:
+        """Whether a <= a_max − Δa (False where nothing trims), bool array."""
+        top = self.max_acceleration(mach, fuel_fraction, dynamic_pressure)
+        with np.errstate(invalid="ignore"):
+            return np.asarray(acceleration, dtype=float) <= top
+
+    def __getattr__(self, name):
+        # everything else (ranges, empty mass, modes, cross-validation, ...) is the model's
+        if name == "model":
+            raise AttributeError(name)
+        return getattr(self.model, name)
+
+    def __repr__(self) -> str:
+        return f"EnvelopeMargin({self.model!r}, margin={self.margin:g} m/s^2)"
