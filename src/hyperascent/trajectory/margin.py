@@ -44,7 +44,11 @@ class EnvelopeMargin:
     ``max_acceleration`` returns a_max − Δa (by mode too, with ``mode=``), NaN where the
     model's is NaN; where a_max − Δa falls below the model's lowest acceleration the point
     is infeasible. The fuel flow is the model's: the margin constrains the schedule, it
-    does not change what a trimmed point burns.
+    does not change what a trimmed point burns. Past the model's top fuel fraction the
+    own-turn pricing extends the envelope by the lower of its first-order continuation and
+    the thrust-limited a_max(f_n) m_n / m' (:class:`~._turn_pricing.Pricing`); on the
+    lowered envelope that scales the reserve by m_n / m' too, as a constant reserve of
+    excess thrust would (MAX-1B, f' = 0.552 at half tanks: 0.481 m/s² of 0.5).
     """
 
     def __init__(self, model: FuelFlowModel, margin: float):
