@@ -1,8 +1,8 @@
-"""The MAX-1B f = 0.7 layer at 100 kPa (``max1b_refined_q100_f0.3-0.7_mach4.5-7.nc``).
+"""The MAX-1B f = 0.7 layers (``max1b_refined_q50-100_f0.3-0.7_mach4.5-7.nc``).
 
-The map adds trims at f = 0.7 to the refined map's 100 kPa line. Its trims check
-the first-order extension past the map's top fraction that own-turn pricing uses
-(:class:`~hyperascent.trajectory._turn_pricing.Pricing`): a pull-up from the top
+The map adds trims at f = 0.7 to the refined map's eleven q lines (sessions 25-27). Its
+trims check the first-order extension past the map's top fraction that own-turn pricing
+uses (:class:`~hyperascent.trajectory._turn_pricing.Pricing`): a pull-up from the top
 of a map whose fractions end at 0.5 is priced there.
 """
 
@@ -18,14 +18,36 @@ from hyperascent.trajectory import Surrogate, normal_balance, optimize_ascent
 from hyperascent.trajectory._turn_pricing import Pricing
 
 DATA = Path(__file__).resolve().parents[3] / "examples" / "data"
+REFINED = DATA / "max1b_refined_q50-100_mach4.5-7.nc"
+LAYERED = DATA / "max1b_refined_q50-100_f0.3-0.7_mach4.5-7.nc"
 EMPTY = 19300.0  # MAX-1B's empty mass [kg] (Table 1)
 
 
 @pytest.fixture(scope="module")
-def maps():
-    eleven = load_map(DATA / "max1b_refined_q50-100_mach4.5-7.nc").sel(dynamic_pressure=[100e3])
-    layered = load_map(DATA / "max1b_refined_q100_f0.3-0.7_mach4.5-7.nc")
-    return eleven, layered
+def refined():
+    return load_map(REFINED)
+
+
+@pytest.fixture(scope="module")
+def layered_map():
+    return load_map(LAYERED)
+
+
+@pytest.fixture(scope="module")
+def maps(refined, layered_map):
+    return (refined.sel(dynamic_pressure=[100e3]), layered_map.sel(dynamic_pressure=[100e3]))
+
+
+def test_the_layered_map_is_the_refined_map_with_f_07_at_every_q(refined, layered_map):
+    """All eleven q: f = 0.3 and 0.5 seeded from the refined map (every variable to the last
+    bit, never trimmed again), f = 0.7 new, trimmed at every Mach number of every q."""
+    assert list(layered_map.fuel_fraction.values) == [0.3, 0.5, 0.7]
+    assert np.array_equal(layered_map.dynamic_pressure.values, refined.dynamic_pressure.values)
+    seeded = layered_map.sel(fuel_fraction=[0.3, 0.5])
+    for name in layered_map.data_vars:
+        assert seeded[name].equals(refined[name]), name
+    trimmed = (layered_map.status.sel(fuel_fraction=0.7) == "trimmed").sum("acceleration")
+    assert (trimmed >= 2).all()
 
 
 @pytest.fixture(scope="module")
@@ -147,7 +169,7 @@ def test_own_turn_trajectories_say_where_the_fit_is_concave_in_the_lift(surrogat
     assert counts[0] >= 20 and 4 <= counts[1] <= 12
 
 
-#: The layers below 100 kPa (sessions 26-27): (q [kPa], f = 0.7 points trimmed, interior,
+#: The lines below 100 kPa (sessions 26-27): (q [kPa], f = 0.7 points trimmed, interior,
 #: infeasible; the extension against the trims at f = 0.7: RMS, |mean| and worst bounds;
 #: at the reach f = 0.6 against the three-fraction fit: RMS and worst bounds; the 26-node
 #: own-turn optimum's change on the layered map, and bounds on its nodes where the fit is
@@ -166,38 +188,54 @@ LAYERS = {
     # (Mach 6.5, a = 1); 0.69 %, 1.94 %; 2177.61 -> 2173.79 kg (−0.18 %), concave at
     # 14 -> 5 of 26 nodes
     65: ((27, 17, 82), (0.021, 0.015, 0.05), (0.008, 0.022), (-1.75e-3, 12, 8)),
+    # measured: 2.45 % RMS, mean −1.23 %, worst −7.45 % (Mach 7, a = 1); 0.70 %, 1.66 %;
+    # 2117.47 -> 2113.40 kg (−0.19 %), concave at 17 -> 9 of 26 nodes
+    70: ((29, 17, 80), (0.027, 0.015, 0.08), (0.008, 0.019), (-1.92e-3, 15, 12)),
+    # measured: 2.72 % RMS, mean −1.02 %, worst −7.66 % (Mach 7, a = 1); 0.62 %, 1.32 %;
+    # 2064.84 -> 2063.22 kg (−0.08 %), concave at 14 -> 0 of 26 nodes
+    75: ((30, 21, 75), (0.03, 0.013, 0.08), (0.007, 0.015), (-7.84e-4, 12, 3)),
+    # measured: 3.10 % RMS, mean −0.87 %, worst +9.22 % (Mach 7, a = 0); 0.65 %, 1.71 %;
+    # 2023.35 -> 2021.35 kg (−0.10 %), concave at 11 -> 5 of 26 nodes
+    80: ((32, 24, 70), (0.034, 0.012, 0.1), (0.008, 0.02), (-9.88e-4, 9, 8)),
+    # measured: 3.02 % RMS, mean −0.80 %, worst +8.28 % (Mach 7, a = 0); 0.49 %, 1.21 %;
+    # 1993.73 -> 1992.95 kg (−0.04 %), concave at 21 -> 16 of 26 nodes
+    85: ((33, 25, 68), (0.033, 0.011, 0.09), (0.006, 0.014), (-3.90e-4, 19, 19)),
+    # measured: 2.90 % RMS, mean −0.32 %, worst +8.35 % (Mach 6.5, a = 0); 0.43 %, 1.09 %;
+    # 1955.74 -> 1957.71 kg (+0.10 %), concave at 26 -> 17 of 26 nodes
+    90: ((35, 27, 64), (0.032, 0.006, 0.09), (0.005, 0.013), (1.01e-3, 24, 20)),
+    # measured: 2.71 % RMS, mean −0.40 %, worst +8.86 % (Mach 6.5, a = 0); 0.45 %, 1.67 %;
+    # 1934.20 -> 1931.80 kg (−0.12 %), concave at 20 -> 11 of 26 nodes
+    95: ((38, 29, 59), (0.03, 0.007, 0.095), (0.005, 0.019), (-1.24e-3, 18, 14)),
 }
 
 
 @pytest.fixture(scope="module", params=sorted(LAYERS))
-def layer_maps(request):
+def layer_maps(request, refined, layered_map):
     q = request.param
-    eleven = load_map(DATA / "max1b_refined_q50-100_mach4.5-7.nc").sel(
-        dynamic_pressure=[q * 1e3])
-    layered = load_map(DATA / f"max1b_refined_q{q}_f0.3-0.7_mach4.5-7.nc")
-    return q, eleven, layered
+    return (q, refined.sel(dynamic_pressure=[q * 1e3]),
+            layered_map.sel(dynamic_pressure=[q * 1e3]))
 
 
-def test_the_layers_add_f_07_to_the_refined_lines(layer_maps):
-    """The layers below 100 kPa (LAYERS): f = 0.3 and 0.5 seeded from the refined map (every
-    variable to the last bit), f = 0.7 new, with trims at every Mach number."""
-    q, eleven, layered = layer_maps
-    assert list(layered.fuel_fraction.values) == [0.3, 0.5, 0.7]
-    seeded = layered.sel(fuel_fraction=[0.3, 0.5])
-    for name in layered.data_vars:
-        assert seeded[name].equals(eleven[name]), name
+def _concave_nodes(trajectory) -> int:
+    """Nodes where the own-turn message says the fit is concave in the lift (none: 0)."""
+    words = trajectory.message.split("concave in the lift at ")
+    return int(words[1].split(" of ")[0]) if len(words) > 1 else 0
+
+
+def test_the_layers_f_07_points_by_status(layer_maps):
+    """Each q line below 100 kPa (LAYERS): its 126 points at f = 0.7 trimmed, interior and
+    infeasible as counted when the layer was trimmed."""
+    q, _eleven, layered = layer_maps
     status = layered.status.sel(fuel_fraction=0.7).values.ravel()
     assert tuple(int((status == s).sum()) for s in ("trimmed", "interior", "infeasible")) \
         == LAYERS[q][0]
-    trimmed = (layered.status.sel(fuel_fraction=0.7) == "trimmed").sum("acceleration")
-    assert (trimmed >= 2).all()
 
 
 def test_extension_past_the_top_fraction_below_100_kpa(layer_maps):
-    """The 0.3–0.5 surrogate's first-order extension against the trims at f = 0.7 (1.7–2.5 %
-    RMS below 100 kPa, as at 100 kPa: 2.23 %; LAYERS), and at the reach, f = 0.6, against the
-    0.3–0.7 surrogate (0.69–0.97 % RMS, about twice the 100 kPa figure of 0.36 % or more:
-    across f the trims curve more below 100 kPa)."""
+    """The 0.3–0.5 surrogate's first-order extension against the trims at f = 0.7 (1.7–3.1 %
+    RMS below 100 kPa, 2.23 % at 100 kPa; LAYERS), and at the reach, f = 0.6, against the
+    0.3–0.7 surrogate (0.43–0.97 % RMS, falling with q to 0.36 % at 100 kPa: across f the
+    trims curve more at low q)."""
     q, eleven, layered = layer_maps
     (rms, mean, worst), (reach_rms, reach_worst) = LAYERS[q][1:3]
     extended = Pricing(Surrogate.from_map(eleven), 1.0, EMPTY)
@@ -221,16 +259,15 @@ def test_extension_past_the_top_fraction_below_100_kpa(layer_maps):
 
 
 def test_the_layers_make_the_fit_less_concave_in_the_lift(layer_maps):
-    """26 nodes, half tanks, Ipopt: on the 0.3–0.7 map the own-turn optimum burns 0.11–0.26 %
-    less below 100 kPa (the map-turn optimum 0.10–0.16 % less), and the fit is concave in
-    the lift at fewer of its 26 nodes (5, 5, 10 and 5 at 50, 55, 60 and 65 kPa instead of
-    26, 22, 21 and 14; LAYERS)."""
+    """26 nodes, half tanks, Ipopt: on the 0.3–0.7 map the own-turn optimum moves by −0.26 to
+    +0.10 % below 100 kPa (the map-turn optimum −0.16 to +0.11 %), and the fit is concave in
+    the lift at fewer of its 26 nodes at every q (5 of 26 at 50 kPa instead of 26, none at
+    75 kPa instead of 14, 17 at 90 kPa instead of 26; LAYERS)."""
     q, eleven, layered = layer_maps
     change, concave_before, concave_after = LAYERS[q][3]
     runs = [optimize_ascent(Surrogate.from_map(ds), 4.5, 7.0, q * 1e3, 0.5, nodes=26,
                             own_turn=True, solver="ipopt", starts=4)
             for ds in (eleven, layered)]
     assert runs[1].fuel_used / runs[0].fuel_used - 1.0 == pytest.approx(change, abs=3e-4)
-    counts = [int(run.message.split("concave in the lift at ")[1].split(" of ")[0])
-              for run in runs]
+    counts = [_concave_nodes(run) for run in runs]
     assert counts[0] >= concave_before and counts[1] <= concave_after
