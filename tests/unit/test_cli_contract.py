@@ -136,6 +136,7 @@ BAD_VALUES = {
     "--tolerance": ["0"],
     "--refine-envelope": ["5", "-1"],
     "--gamma-deg": ["95"],
+    "--envelope-margin": ["-1", "nan"],
 }
 #: Reversed ranges of the map axes (START:STOP:NUM with START > STOP).
 REVERSED_AXES = {"--mach": "13:7:7", "--accel": "6:0:7", "--fuel": "1:0:3", "--q-kpa": "100:50:2"}
