@@ -35,7 +35,7 @@ class EnvelopeMargin:
     ----------
     model : FuelFlowModel
         The fuel-flow model (e.g. a :class:`~hyperascent.trajectory.surrogate.Surrogate`).
-        Its fuel flow and every other attribute are used unchanged.
+        Its fuel flow and every other attribute are used unchanged (delegated).
     margin : float
         Acceleration margin Δa kept below the model's envelope [m/s²], >= 0 and finite.
 
@@ -64,31 +64,6 @@ class EnvelopeMargin:
         self.model = model
         self.margin = value
 
-    @property
-    def fuel_capacity(self) -> float:
-        """Fuel mass of full tanks [kg], the model's."""
-        return self.model.fuel_capacity
-
-    @property
-    def mach_range(self) -> tuple[float, float]:
-        """(lowest, highest) Mach number [-], the model's."""
-        return self.model.mach_range
-
-    @property
-    def dynamic_pressure_range(self) -> tuple[float, float]:
-        """(lowest, highest) dynamic pressure [Pa], the model's."""
-        return self.model.dynamic_pressure_range
-
-    def fuel_mass_flow(self, mach, acceleration, fuel_fraction, dynamic_pressure
-                       ) -> np.ndarray:
-        """Fuel mass flow mdot_f(M, a, f, q) [kg/s], the model's."""
-        return self.model.fuel_mass_flow(mach, acceleration, fuel_fraction, dynamic_pressure)
-
-    def fuel_mass_flow_gradient(self, mach, acceleration, fuel_fraction, dynamic_pressure):
-        """Return the model's partials of mdot_f: d/dM, d/da, d/df, d/dq."""
-        return self.model.fuel_mass_flow_gradient(mach, acceleration, fuel_fraction,
-                                                  dynamic_pressure)
-
     def max_acceleration(self, mach, fuel_fraction, dynamic_pressure, **options
                          ) -> np.ndarray:
         """Return the model's largest trimmed acceleration less the margin, a_max − Δa [m/s²].
@@ -105,7 +80,8 @@ class EnvelopeMargin:
             return np.asarray(acceleration, dtype=float) <= top
 
     def __getattr__(self, name):
-        # everything else (ranges, empty mass, modes, cross-validation, ...) is the model's
+        # everything else is the model's: the fuel flow and its gradient, the capacity and
+        # ranges of the FuelFlowModel contract, the empty mass, modes, cross-validation...
         if name == "model":
             raise AttributeError(name)
         return getattr(self.model, name)

@@ -56,14 +56,10 @@ def surrogates(maps):
     return Surrogate.from_map(eleven), Surrogate.from_map(layered)
 
 
-def test_the_layer_adds_f_07_to_the_refined_100_kpa_line(maps):
-    """Its f = 0.3 and 0.5 points are the refined map's (seeded, never trimmed again), every
-    variable to the last bit; f = 0.7 has trims at every Mach number."""
-    eleven, layered = maps
-    assert list(layered.fuel_fraction.values) == [0.3, 0.5, 0.7]
-    seeded = layered.sel(fuel_fraction=[0.3, 0.5])
-    for name in layered.data_vars:
-        assert seeded[name].equals(eleven[name]), name
+def test_the_100_kpa_line_has_trims_at_f_07_at_every_mach(maps):
+    """At least 4 trims at f = 0.7 at every Mach number of the 100 kPa line (its f = 0.3 and
+    0.5 points are the refined map's: test_the_layered_map_is_the_refined_map_...)."""
+    _eleven, layered = maps
     trimmed = (layered.status.sel(fuel_fraction=0.7) == "trimmed").sum("acceleration")
     assert (trimmed >= 4).all()
 
