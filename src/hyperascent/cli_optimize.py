@@ -230,6 +230,14 @@ def _free_altitude_runs(surrogate, mach_start, mach_end, args, bounds):
 def _command_optimize(args: argparse.Namespace) -> None:
     checked = _checked(args)
     surrogate = _surrogate(args)
+    if args.lift_polar:
+        from hyperascent.errors import InputError
+        from hyperascent.trajectory.lift_polar import LiftPolar
+
+        try:
+            surrogate = LiftPolar(surrogate)
+        except InputError as error:
+            raise OptimizeCommandError(f"--lift-polar: {error}") from None
     if args.envelope_margin > 0.0:
         from hyperascent.trajectory.margin import EnvelopeMargin
 
@@ -337,6 +345,7 @@ def _write_and_print(args, surrogate, mach_start, mach_end, q, rows, best, metho
         payload = {"mach": [mach_start, mach_end], "dynamic_pressure_pa": q,
                    "fuel_fraction_start": args.fuel, "provenance": dict(surrogate.provenance),
                    "envelope_margin_m_s2": args.envelope_margin,
+                   "lift_polar": bool(args.lift_polar),
                    "results": rows, "out": args.out}
         if node_study is not None:
             payload["node_convergence"] = {k: v for k, v in node_study.items() if k != "table"}
@@ -345,6 +354,8 @@ def _write_and_print(args, surrogate, mach_start, mach_end, q, rows, best, metho
     where = "free altitude" if q == "free" else f"q = {q / 1e3:g} kPa"
     margin = (f", {args.envelope_margin:g} m/s^2 below the map's envelope"
               if args.envelope_margin > 0.0 else "")
+    if args.lift_polar:
+        margin += ", the fuel flow a drag polar in the lift"
     print(f"Mach {mach_start:g} -> {mach_end:g} at {where}, "
           f"tanks {args.fuel:.0%} full ({args.nodes} nodes{margin})")
     width = max(32, *(len(row["method"]) for row in rows))
@@ -457,6 +468,12 @@ def add_optimize_parser(subparsers, parser_class=None) -> argparse.ArgumentParse
                         help="keep every schedule this acceleration [m/s^2] below the map's "
                         "envelope (a reserve: between the map's lines the vehicle's own "
                         "limit can lie below the interpolated one; default 0)")
+    parser.add_argument("--lift-polar", action="store_true",
+                        help="price the fuel flow across the map's fuel fractions as a drag "
+                        "polar in the lift: the map's level and slope, the curvature from "
+                        "drag due to lift (2 dalpha/dL at the engine's marginal cost), so "
+                        "that own turns are priced convex in the lift (needs a map with "
+                        "two or more fuel fractions and a fitted alpha)")
     parser.add_argument("--scram-only", action="store_true",
                         help="treat ram-mode points of the map as infeasible")
     parser.add_argument("--out", metavar="FILE",

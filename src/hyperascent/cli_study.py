@@ -67,6 +67,8 @@ def _study(args):
             raise StudyCommandError(f"--refine-envelope {args.refine_envelope}: the study "
                                     f"{args.name} does not stop its lines at a limit")
         changes["refine_envelope"] = args.refine_envelope
+    if args.lift_polar:
+        changes["lift_polar"] = True
     for option, name, low in (("--nodes", "nodes", 2), ("--simulation-nodes",
                                                         "simulation_nodes", 0)):
         value = getattr(args, name)
@@ -99,7 +101,8 @@ def _format(result: dict) -> str:
     pressures = ", ".join(f"{q / 1e3:g}" for q in result["dynamic_pressures_Pa"])
     lines = [f"{result['study_name']}: {result['study_title']}",
              f"ascent: Mach {result['mach'][0]:g} -> {result['mach'][1]:g} at q = {pressures} kPa"
-             f" ({'scram mode' if result['engine_mode'] == 'scram' else 'scram, else ram'})",
+             f" ({'scram mode' if result['engine_mode'] == 'scram' else 'scram, else ram'})"
+             + ("; the fuel flow a drag polar in the lift" if result.get("lift_polar") else ""),
              f"map: {result['trimmed']} of {result['trims']} points trimmed"
              + (f" ({result['seeded']} seeded from an earlier map)" if result["seeded"] else ""),
              f"{'q [kPa]':>8s} {'tanks':>6s}  {'schedule':30s} {'fuel [kg]':>10s} "
@@ -244,6 +247,11 @@ def add_study_parser(subparsers, parser_class=None) -> argparse.ArgumentParser:
     parser.add_argument("--refine-envelope", type=int, metavar="LEVELS",
                         help="resolve each map line's envelope to (acceleration step)/2^LEVELS "
                         "by bisection, LEVELS trims per line (0-4; default 0)")
+    parser.add_argument("--lift-polar", action="store_true",
+                        help="optimise on the surrogate's fuel flow across fuel fractions "
+                        "written as a drag polar in the lift (hyperascent.trajectory."
+                        "LiftPolar), so that own turns are priced convex in the lift "
+                        "(needs two or more map fuel fractions)")
     parser.add_argument("--seed-from", metavar="MAP",
                         help="copy the finished points of an earlier map file (same vehicle "
                         "and version) into the study's store first")

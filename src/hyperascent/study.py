@@ -84,6 +84,10 @@ class StudyGrid:
         Needs two or more dynamic pressures.
     spacing : str
         Nodes evenly spaced in ``"speed"`` or ``"mach"`` number.
+    lift_polar : bool
+        Optimise on :class:`~hyperascent.trajectory.LiftPolar` of the surrogate (its
+        fuel flow across the fuel fractions a drag polar in the lift, so that own turns
+        are priced convex in the lift); needs two or more fuel fractions.
     """
 
     mach: tuple = (7.0, 8.5, 10.0)
@@ -99,6 +103,7 @@ class StudyGrid:
     refine_envelope: int = 0
     free_altitude_bounds: tuple | None = None
     spacing: str = "speed"
+    lift_polar: bool = False
 
     @property
     def dynamic_pressures(self) -> tuple[float, ...]:
@@ -133,6 +138,11 @@ class StudyGrid:
             raise InputError("grid.engine_mode", self.engine_mode, " or ".join(ENGINE_MODES))
         if self.spacing not in ("speed", "mach"):
             raise InputError("grid.spacing", self.spacing, "speed or mach")
+        if not isinstance(self.lift_polar, bool | np.bool_):
+            raise InputError("grid.lift_polar", self.lift_polar, "True or False")
+        if self.lift_polar and len(self.fuel_fraction) < 2:
+            raise InputError("grid.fuel_fraction", self.fuel_fraction,
+                             "two or more fuel fractions for lift_polar")
         if isinstance(self.refine_envelope, bool) or not isinstance(
                 self.refine_envelope, int | np.integer) or not (
                 0 <= self.refine_envelope <= MAX_ENVELOPE_LEVELS):
@@ -424,9 +434,14 @@ def run_ascent_study(out_dir, vehicle="max1a", grid: StudyGrid = DEMO_GRID, *,
                    + (", free altitude)" if grid.free_altitude_bounds else ")"))
     surrogate = Surrogate.from_map(ds, scram_only=scram_only)
     surrogate.save(out / "surrogate.nc")
-    runs, free = _optimise(surrogate, grid)
+    model = surrogate
+    if grid.lift_polar:
+        from hyperascent.trajectory.lift_polar import LiftPolar
+
+        model = LiftPolar(surrogate)
+    runs, free = _optimise(model, grid)
     best = _best(runs)
-    own_turn = _own_turn_rows(surrogate, grid, runs)
+    own_turn = _own_turn_rows(model, grid, runs)
     seconds["optimisation"] = time.perf_counter() - start
 
     start = time.perf_counter()
@@ -434,7 +449,7 @@ def run_ascent_study(out_dir, vehicle="max1a", grid: StudyGrid = DEMO_GRID, *,
     _say(progress, f"3/4 time-domain check: the direct optimum{where} on "
                    f"{grid.simulation_nodes} nodes flown with {2 * grid.simulation_nodes - 1} "
                    "trims" if grid.simulation_nodes else "3/4 time-domain check: not asked for")
-    simulation, message, with_turns = _simulate(vehicle, surrogate, grid, best, force_settings,
+    simulation, message, with_turns = _simulate(vehicle, model, grid, best, force_settings,
                                                 progress, trim_function)
     seconds["simulation"] = time.perf_counter() - start
 
@@ -478,6 +493,7 @@ def run_ascent_study(out_dir, vehicle="max1a", grid: StudyGrid = DEMO_GRID, *,
         "fuel_fraction_start": (best.fuel_fraction_start if best is not None
                                 else grid.fuel_fraction_starts[0]),
         "engine_mode": grid.engine_mode, "refine_envelope": grid.refine_envelope,
+        "lift_polar": grid.lift_polar,
         "trims": counts.total, "trimmed": counts.trimmed,
         "seeded": seeded,
         **_summary(runs, best, simulation, message, seconds, with_turns),
@@ -485,7 +501,7 @@ def run_ascent_study(out_dir, vehicle="max1a", grid: StudyGrid = DEMO_GRID, *,
     }
     if free:
         empty = vehicle.mass_properties(0.0).mass
-        result["free_altitude"] = {name: _free_row(*free[name], surrogate, empty)
+        result["free_altitude"] = {name: _free_row(*free[name], model, empty)
                                    for name in ("A", "B", "A (own turn)", "B (own turn)")
                                    if name in free}
     result = _finite(result)  # NaN (a method that could not fly) -> None: strict JSON

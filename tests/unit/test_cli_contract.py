@@ -145,7 +145,7 @@ NOT_NUMERIC = {"--vehicle", "--stl", "--figures", "--format", "--output", "--sto
                "--scheduler", "--line", "--json", "--no-warm-start", "--version",
                "--map", "--surrogate", "--method", "--scram-only", "--point", "--no-climb-gravity",
                "--engine-mode", "--stop-at-limit", "--figure", "--seed-from", "--list",
-               "--solver", "--own-turn"}
+               "--solver", "--own-turn", "--lift-polar"}
 
 
 def run(*args: str, cwd=None) -> subprocess.CompletedProcess:

@@ -13,6 +13,9 @@
   time with the full vehicle model, trimming along the way;
 - :mod:`~hyperascent.trajectory.margin`: :class:`EnvelopeMargin`, a model whose
   envelope keeps an acceleration margin below another's;
+- :mod:`~hyperascent.trajectory.lift_polar`: :class:`LiftPolar`, a model whose fuel flow
+  across fuel fractions is a drag polar in the lift, its curvature from the physics of
+  drag due to lift, so that own turns are priced convex in the lift;
 - :mod:`~hyperascent.trajectory.normal_balance`: :func:`normal_balance`, a schedule's
   nodes priced at the map points that hold their own turns (the lift a path's
   γ̇ needs beyond the map's constant-q climb).
@@ -22,6 +25,7 @@ from __future__ import annotations
 
 from hyperascent.trajectory.convergence import NodeConvergence, node_convergence
 from hyperascent.trajectory.fuel import FuelHistory, fuel_history, fuel_used, segment_times
+from hyperascent.trajectory.lift_polar import LiftPolar
 from hyperascent.trajectory.margin import EnvelopeMargin
 from hyperascent.trajectory.normal_balance import NormalBalance, normal_balance
 from hyperascent.trajectory.optimize import METHODS, optimize_ascent
@@ -36,6 +40,7 @@ __all__ = [
     "FitError",
     "FuelFlowModel",
     "FuelHistory",
+    "LiftPolar",
     "NodeConvergence",
     "NormalBalance",
     "Simulation",

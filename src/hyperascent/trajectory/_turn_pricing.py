@@ -23,6 +23,8 @@ poorly (on MAX-1B's refined map at Mach 4.91 it falls by 0.465 m/s² from f = 0.
 a step). The flow's derivatives
 there need the model's mixed ∂²mdot/∂a∂f, taken by a central difference of
 the model's analytic gradient (``MIXED_STEP`` of the axis's span, within it).
+A model with ``prices_past_fractions`` (:class:`~hyperascent.trajectory.lift_polar.LiftPolar`,
+a parabola in the mass) is evaluated past its fractions as it is.
 """
 
 from __future__ import annotations
@@ -66,6 +68,15 @@ class Pricing:
         self.low, self.high = getattr(model, "fuel_fraction_range", (0.0, 1.0))
         self.a_low, self.a_high = getattr(model, "acceleration_range", (0.0, math.inf))
         self.a_reach = ACCELERATION_REACH * (self.a_high - self.a_low)
+        # a model that prices its own fuel flow past its fractions (LiftPolar's polar in the
+        # mass) is evaluated there as it is; its envelope is still extended here
+        self.flow_past_fractions = bool(getattr(model, "prices_past_fractions", False))
+
+    def _flow_fraction(self, fraction):
+        """Return the fraction the model's flow is evaluated at: f' or the nearest it has."""
+        if self.flow_past_fractions:
+            return np.asarray(fraction, dtype=float)
+        return np.clip(fraction, self.low, self.high)
 
     def extension(self, fraction):
         """Return f' less the nearest fraction the model has [-]."""
@@ -125,7 +136,7 @@ class Pricing:
 
     def flow(self, mach, acceleration, fraction, dynamic_pressure):
         """mdot_f at (a', f'), first order past the model's axes [kg/s]."""
-        f_near = np.clip(fraction, self.low, self.high)
+        f_near = self._flow_fraction(fraction)
         a_near = np.clip(acceleration, self.a_low, self.a_high)
         flow = self.model.fuel_mass_flow(mach, a_near, f_near, dynamic_pressure)
         past_f, past_a = fraction - f_near, acceleration - a_near
@@ -146,7 +157,7 @@ class Pricing:
         mach, acceleration, fraction, dynamic_pressure = np.broadcast_arrays(
             *(np.asarray(v, dtype=float) for v in (mach, acceleration, fraction,
                                                    dynamic_pressure)))
-        f_near = np.clip(fraction, self.low, self.high)
+        f_near = self._flow_fraction(fraction)
         a_near = np.clip(acceleration, self.a_low, self.a_high)
         gradient = self.model.fuel_mass_flow_gradient(mach, a_near, f_near, dynamic_pressure)
         d_a, d_f = (np.array(np.broadcast_to(gradient[k], mach.shape), dtype=float)

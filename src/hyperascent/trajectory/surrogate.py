@@ -98,6 +98,8 @@ class Surrogate:
         for an axis the map holds at one value.
     dynamic_pressures : numpy.ndarray
         The map's dynamic-pressure nodes [Pa], ascending.
+    fuel_fractions : numpy.ndarray
+        The map's fuel-fraction nodes [-], ascending.
     variables : tuple of str
         The fitted variables (``fuel_mass_flow`` first).
     modes : tuple of str
@@ -223,6 +225,10 @@ class Surrogate:
     @property
     def dynamic_pressures(self) -> np.ndarray:  # noqa: D102
         return np.unique(np.asarray(self._tables.dynamic_pressure, dtype=float))
+
+    @property
+    def fuel_fractions(self) -> np.ndarray:  # noqa: D102
+        return np.asarray(self._tables.fuel_fraction, dtype=float).copy()
 
     @property
     def variables(self) -> tuple[str, ...]:  # noqa: D102

@@ -84,12 +84,38 @@ def test_a_rerun_resumes_from_the_store(study, monkeypatch):
     assert again["methods"] == first["methods"]
 
 
+def test_the_study_on_the_lift_polar(study, tmp_path):
+    """grid.lift_polar: the optimisers run on LiftPolar of the same surrogate (study.json says
+    so), the map and surrogate files are the plain study's, the optima still agree, and the
+    direct optimum is the library's on LiftPolar of the saved surrogate."""
+    from dataclasses import replace
+
+    from hyperascent.trajectory import LiftPolar, Surrogate, optimize_ascent
+
+    out, plain = study
+    result = run_ascent_study(tmp_path, "max1a", replace(GRID, lift_polar=True),
+                              executor="serial", progress=False, trim_function=toy_trim,
+                              seed_from=out / "map.nc")
+    assert result["lift_polar"] is True and plain["lift_polar"] is False
+    fuel = {run["label"]: run["fuel_used_kg"] for run in result["methods"]}
+    assert abs(fuel["direct"] - fuel["sequential"]) <= 1e-3 * fuel["direct"]
+    polar = LiftPolar(Surrogate.load(tmp_path / "surrogate.nc"))
+    expected = optimize_ascent(polar, 8.0, 10.0, GRID.dynamic_pressures[0], 1.0, nodes=9)
+    assert fuel["direct"] == pytest.approx(expected.fuel_used, rel=1e-6)
+
+
 def test_bad_grid_is_named():
     with pytest.raises(InputError, match=r"grid\.fuel_fraction_start"):
         run_ascent_study("unused", "max1a", StudyGrid(fuel_fraction=(0.0, 0.5),
                                                       fuel_fraction_start=0.8))
     with pytest.raises(InputError, match=r"grid\.mach"):
         run_ascent_study("unused", "max1a", StudyGrid(mach=(8.0,)))
+    with pytest.raises(InputError, match="grid.fuel_fraction .*two or more fuel fractions"):
+        run_ascent_study("unused", "max1a", StudyGrid(fuel_fraction=(0.5,),
+                                                      fuel_fraction_start=0.5,
+                                                      lift_polar=True))
+    with pytest.raises(InputError, match="grid.lift_polar"):
+        run_ascent_study("unused", "max1a", StudyGrid(lift_polar="yes"))
 
 
 def test_demo_json_from_the_command_line(tmp_path, capsys, monkeypatch):

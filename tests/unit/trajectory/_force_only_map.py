@@ -34,14 +34,18 @@ def interior_flow(force_t, force_n, _mass):
     return C0 + C_T * force_t + C_Q * force_t**2 / MASS_REFERENCE + C_N * force_n
 
 
-def force_only_map(flow, mach, accelerations, fractions, q_lines, empty_mass=None):
+def force_only_map(flow, mach, accelerations, fractions, q_lines, empty_mass=None,
+                   alpha=None):
     """Surrogate of the map of ``flow(force_t [N], force_n [N], mass [kg]) -> kg/s``."""
-    return Surrogate.from_map(force_only_dataset(flow, mach, accelerations, fractions, q_lines),
-                              empty_mass=empty_mass)
+    return Surrogate.from_map(force_only_dataset(flow, mach, accelerations, fractions, q_lines,
+                                                 alpha=alpha), empty_mass=empty_mass)
 
 
-def force_only_dataset(flow, mach, accelerations, fractions, q_lines):
-    """The map (an xarray Dataset) of :func:`force_only_map`."""
+def force_only_dataset(flow, mach, accelerations, fractions, q_lines, alpha=None):
+    """The map (an xarray Dataset) of :func:`force_only_map`.
+
+    ``alpha(force_n [N], q [Pa]) -> rad``, if given, is recorded as the trims' α.
+    """
     from hyperascent.maps.grid import MapGrid
     from hyperascent.maps.runner import map_dataset
     from hyperascent.maps.variables import empty_record
@@ -59,6 +63,8 @@ def force_only_dataset(flow, mach, accelerations, fractions, q_lines):
         record = empty_record()
         record.update(status="trimmed", converged=True, reason="converged", mode="scram",
                       fuel_mass_flow=float(flow(force_t, force_n, mass)), evaluations=1)
+        if alpha is not None:
+            record.update(alpha=float(alpha(force_n, q)))
         records[point] = record
     return map_dataset(grid, records, {"vehicle_name": "force-only", "fuel_capacity": CAPACITY,
                                        "vehicle_file_hash": "0" * 16})

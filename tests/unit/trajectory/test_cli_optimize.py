@@ -386,3 +386,31 @@ def test_free_altitude_own_turn_rows(capsys, tmp_path):
 def test_bad_own_turn_options_are_named(args, words, capsys, tmp_path):
     status = cli.main(["optimize", "--map", str(tmp_path / "none.nc"), *args])
     assert status != 0 and words in capsys.readouterr().err
+
+
+def test_lift_polar_prices_the_own_turn_optimum_on_the_polar(capsys, tmp_path):
+    """--lift-polar: the schedule of the map's surrogate wrapped in LiftPolar, as the library
+    gives it (a synthetic vehicle with a drag due to lift and its α recorded)."""
+    from _force_only_map import EMPTY, force_only_dataset
+    from test_lift_polar import polar_alpha, polar_flow
+
+    from hyperascent.trajectory import LiftPolar, Surrogate, optimize_ascent
+
+    ds = force_only_dataset(polar_flow, np.linspace(7.0, 9.0, 5), np.arange(6.0),
+                            np.array([0.3, 0.5, 0.7]), (100e3,), alpha=polar_alpha)
+    ds.attrs["empty_mass"] = EMPTY
+    path = tmp_path / "polar.nc"
+    save_map(ds, path)
+    payload = run_json(capsys, "--map", str(path), "--method", "direct", "--own-turn",
+                       "--nodes", "7", "--fuel", "0.5", "--lift-polar")
+    assert payload["lift_polar"] is True
+    expected = optimize_ascent(LiftPolar(Surrogate.from_map(ds)), 7.0, 9.0, 100e3, 0.5,
+                               nodes=7, own_turn=True)
+    assert payload["results"][0]["fuel_used_kg"] == pytest.approx(expected.fuel_used,
+                                                                  rel=1e-9)
+
+
+def test_lift_polar_on_a_map_without_alpha_is_one_line(map_file, capsys):
+    assert cli.main(["optimize", "--map", str(map_file), "--lift-polar"]) == cli.EXIT_BAD_INPUT
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "--lift-polar" in err and "alpha" in err

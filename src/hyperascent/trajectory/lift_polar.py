@@ -1,0 +1,286 @@
+"""A fuel-flow model whose dependence on the lift is a drag polar with a physical curvature.
+
+Own-turn pricing (:mod:`~hyperascent.trajectory._turn_pricing`) holds a node's forces by
+pricing it at the map point of the same tangential and normal force: mass ν m at
+a' = κ a / ν. Along that line the tangential force X = a m is fixed and the normal force
+grows with the mass Y = m, so the cost of a turn is the fuel flow's dependence on Y at
+fixed X. A surrogate fitted across a few fuel fractions carries that dependence with an
+error of 1–2 % (MAX-1B, 90 kPa), ten times the vehicle's own curvature there (0.2 % of
+the flow over ±15 % of lift): its second difference in ν is noise, often negative, and an
+optimiser that chooses its turns finds it (docs/models/trajectory.md, "Free altitude on
+its own turns").
+
+:class:`LiftPolar` writes the model's fuel flow at fixed (M, q, X) as a polar in Y,
+
+    mdot(X, Y) = b_0(X) + b_1(X) (Y − Ȳ) + ½ K(X) (Y − Ȳ)²,
+
+with the curvature from the physics of drag due to lift and the first order from the
+map:
+
+- **K**, the curvature in the mass at fixed tangential force. The lift is L = Y Q,
+  Q = F_n / m the normal force per unit mass of the map's constant-q climb
+  (:class:`~._free_normal.MapTurn`). A pressure-dominated body whose resultant is normal
+  to it has D = L tan α and, with α linear in L, d²D/dL² = 2 dα/dL (Anderson,
+  *Hypersonic and High-Temperature Gas Dynamics*, §14.3, Newtonian flat plate; the same
+  D_i = L² / (C_Lα q S) of linear theory). The extra drag is extra tangential force,
+  paid at the engine's marginal cost ∂mdot/∂F_t = (∂mdot/∂a) / (m (1 + g k)), k the
+  climb's slope (sin γ_q = a k, Eq. 10). So
+
+      K = (∂mdot/∂a) / (m (1 + g k)) · 2 (dα/dL) · (dL/dY)²,
+
+  evaluated at the mean of the map's fraction masses Ȳ, a = X / Ȳ, from the model's
+  fitted ``alpha`` and fuel flow: first derivatives only, which a map resolves (dα/dL
+  of MAX-1B's two maps agree to 0.6 %). It is clipped at 0 (a heavier vehicle never
+  needs less drag to hold the same forces). The fuel flow's own curvature in the thrust
+  (∂²mdot/∂F_t², of relative size α L / F_t, 4–10 % on MAX-1B) is left out.
+- **b_0, b_1**, the least-squares line through the model's flows at the map's fractions
+  f_j at the same X (a_j = X / Y_j, linear past the acceleration axis) less the polar's
+  ½ K (Y_j − Ȳ)²: the map's own level and slope in the lift, its curvature replaced.
+
+Checked against the full MAX-1B trimmed on three turns (ν = 0.85, 1, 1.15 at constant
+tangential force): the predicted second differences are 0.021, 0.081 and 0.077 kg/s
+against the trims' 0.035, 0.058 and 0.067 (the fit's: −0.003, −0.66, −0.56;
+``tests/unit/trajectory/test_lift_polar.py``).
+
+Along a node's equivalent points, Y = ν m at fixed X, so the priced flow is convex in ν
+with d²mdot/dν² = m² K >= 0: an optimiser gains nothing by alternating turns. At ν = 1
+the flow departs from the model's by the line's residual at the node's fraction (the
+map's noise in Y, 0.1–0.6 % on MAX-1B). The envelope, modes and everything else are the
+model's.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import OrderedDict
+
+import numpy as np
+
+from hyperascent.errors import InputError
+from hyperascent.trajectory._free_normal import MapTurn
+from hyperascent.trajectory._optimize_path import speed_and_altitude
+from hyperascent.trajectory.protocol import FuelFlowModel
+
+__all__ = ["LiftPolar"]
+
+#: Standard gravity for the climb factor 1 + g k [m/s^2] (the map's trims use the
+#: gravitation of the WGS84 model; g k is a 3 % term).
+STANDARD_GRAVITY = 9.80665
+
+#: How many (M, q) arrays' constant-q climbs are kept (:meth:`LiftPolar._climb`).
+CLIMB_CACHE = 32
+
+#: Relative step of the central differences of K in X and of the flow in M and q [-].
+DIFFERENCE_STEP = 1e-5
+
+
+def _broadcast(*values) -> list[np.ndarray]:
+    return [np.array(v, dtype=float) for v in np.broadcast_arrays(
+        *(np.asarray(v, dtype=float) for v in values))]
+
+
+class LiftPolar:
+    """``model`` with its fuel flow across fuel fractions a drag polar in the lift.
+
+    Parameters
+    ----------
+    model : Surrogate
+        A fuel-flow model fitted on at least two fuel fractions, with a fitted
+        ``alpha`` [rad] (``variables``, ``evaluate`` and ``gradient`` of
+        :class:`~hyperascent.trajectory.surrogate.Surrogate`), ``fuel_fractions`` and a
+        finite ``empty_mass`` [kg] and ``fuel_capacity`` [kg].
+
+    Notes
+    -----
+    The fuel flow and its gradient are the polar of the module notes: ∂/∂a and ∂/∂f
+    analytic except K's slope in X, ∂/∂M and ∂/∂q central differences (relative step
+    ``DIFFERENCE_STEP``). The envelope (``max_acceleration``, ``feasible``), modes,
+    ranges and every other attribute are the model's (delegated).
+    """
+
+    #: The polar holds past the model's fractions (a parabola in the mass), so own-turn
+    #: pricing evaluates it there instead of extending it to first order (the envelope
+    #: past them is still the pricing's estimate).
+    prices_past_fractions = True
+
+    def __init__(self, model: FuelFlowModel):
+        if not isinstance(model, FuelFlowModel):
+            raise InputError("model", type(model).__name__,
+                             "an object with the FuelFlowModel attributes and methods")
+        if "alpha" not in getattr(model, "variables", ()):
+            raise InputError("model", type(model).__name__,
+                             "a surrogate with a fitted alpha (variables)")
+        fractions = np.asarray(getattr(model, "fuel_fractions", ()), dtype=float)
+        if fractions.size < 2:
+            raise InputError("model.fuel_fractions", fractions.tolist(),
+                             "at least two fuel fractions")
+        empty = float(getattr(model, "empty_mass", math.nan))
+        capacity = float(model.fuel_capacity)
+        if not (math.isfinite(empty) and empty > 0.0):
+            raise InputError("model.empty_mass", empty, "> 0 kg (finite)")
+        if not (math.isfinite(capacity) and capacity > 0.0):
+            raise InputError("model.fuel_capacity", capacity, "> 0 kg (finite)")
+        self.model = model
+        self._fractions = fractions
+        self._masses = empty + fractions * capacity
+        self._mean_mass = float(self._masses.mean())
+        self._empty, self._capacity = empty, capacity
+        self._a_low, self._a_high = model.acceleration_range
+        self._climbs: OrderedDict = OrderedDict()
+
+    # --- the polar's parts ------------------------------------------------------------
+    def _node_flows(self, mach, force, q):
+        """(s_j, ds_j/dX) at the map's fractions, shape (..., n_f) [kg/s, kg/(s N)]."""
+        a = force[..., None] / self._masses
+        near = np.clip(a, self._a_low, self._a_high)
+        args = (mach[..., None], near, self._fractions, q[..., None])
+        flow = np.asarray(self.model.fuel_mass_flow(*args), dtype=float)
+        slope = np.asarray(self.model.fuel_mass_flow_gradient(*args)[1], dtype=float)
+        return flow + slope * (a - near), slope / self._masses
+
+    def mass_curvature(self, mach, force, dynamic_pressure) -> np.ndarray:
+        """K = ∂²mdot/∂m² at fixed tangential force X = a m [kg/s per kg²] (module notes).
+
+        Parameters
+        ----------
+        mach : array_like
+            M [-].
+        force : array_like
+            X = a m [N].
+        dynamic_pressure : array_like
+            q [Pa].
+        """
+        mach, force, q = _broadcast(mach, force, dynamic_pressure)
+        mass = self._mean_mass
+        a = np.clip(force / mass, self._a_low, self._a_high)
+        fraction = (mass - self._empty) / self._capacity
+        climb = self._climb(mach, q)
+        normal, normal_slope = climb.normal(a)
+        lift_per_mass = normal - a * normal_slope  # dL/dY at fixed X [m/s^2]
+        flow_slope = np.asarray(self.model.fuel_mass_flow_gradient(mach, a, fraction, q)[1],
+                                dtype=float)
+        alpha = self.model.gradient("alpha", mach, a, fraction, q)
+        alpha_per_mass = (-(a / mass) * np.asarray(alpha[1], dtype=float)
+                          + np.asarray(alpha[2], dtype=float) / self._capacity)
+        marginal = flow_slope / (mass * (1.0 + STANDARD_GRAVITY * climb.slope))
+        curvature = marginal * 2.0 * alpha_per_mass * lift_per_mass
+        return np.maximum(curvature, 0.0)
+
+    def _climb(self, mach, q) -> MapTurn:
+        """Return the map's constant-q climb at (M, q), kept for the last ``CLIMB_CACHE`` arrays.
+
+        It depends on (M, q) alone, and solvers ask at the same nodes again and again.
+        """
+        key = (mach.shape, mach.tobytes(), q.tobytes())
+        climb = self._climbs.get(key)
+        if climb is None:
+            speed, altitude = speed_and_altitude(q, mach)
+            climb = MapTurn.at(mach, speed, altitude, q)
+            self._climbs[key] = climb
+            if len(self._climbs) > CLIMB_CACHE:
+                self._climbs.popitem(last=False)
+        else:
+            self._climbs.move_to_end(key)
+        return climb
+
+    def _weights(self, mass):
+        """Least-squares line weights w_j(Y) and the polar's c(Y), with d/dY of both."""
+        deviation = self._masses - self._mean_mass
+        spread = float(np.sum(deviation**2))
+        offset = mass[..., None] - self._mean_mass
+        weights = 1.0 / deviation.size + deviation * offset / spread
+        weight_slope = np.broadcast_to(deviation / spread, weights.shape)
+        half_square = 0.5 * deviation**2
+        polar = 0.5 * offset[..., 0] ** 2 - np.sum(weights * half_square, axis=-1)
+        polar_slope = offset[..., 0] - np.sum(weight_slope * half_square, axis=-1)
+        return weights, weight_slope, polar, polar_slope
+
+    def _flow_and_partials(self, mach, acceleration, fraction, q):
+        """(mdot, ∂mdot/∂X, ∂mdot/∂Y) at fixed M, q [kg/s, kg/(s N), 1/s]."""
+        mass = self._empty + fraction * self._capacity
+        force = acceleration * mass
+        flows, slopes = self._node_flows(mach, force, q)
+        curvature = self.mass_curvature(mach, force, q)
+        weights, weight_slope, polar, polar_slope = self._weights(mass)
+        flow = np.sum(weights * flows, axis=-1) + curvature * polar
+        step = DIFFERENCE_STEP * np.maximum(np.abs(force), self._mean_mass)
+        curvature_slope = (self.mass_curvature(mach, force + step, q)
+                           - self.mass_curvature(mach, force - step, q)) / (2.0 * step)
+        along_force = np.sum(weights * slopes, axis=-1) + curvature_slope * polar
+        along_mass = np.sum(weight_slope * flows, axis=-1) + curvature * polar_slope
+        return flow, along_force, along_mass
+
+    # --- the FuelFlowModel contract ---------------------------------------------------
+    def fuel_mass_flow(self, mach, acceleration, fuel_fraction, dynamic_pressure
+                       ) -> np.ndarray:
+        """Fuel mass flow on the polar, mdot(X = a m, Y = m) [kg/s] (module notes)."""
+        mach, a, f, q = _broadcast(mach, acceleration, fuel_fraction, dynamic_pressure)
+        mass = self._empty + f * self._capacity
+        force = a * mass
+        flows, _slopes = self._node_flows(mach, force, q)
+        weights, _ws, polar, _ps = self._weights(mass)
+        return np.sum(weights * flows, axis=-1) + self.mass_curvature(mach, force, q) * polar
+
+    def fuel_mass_flow_gradient(self, mach, acceleration, fuel_fraction, dynamic_pressure
+                                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Return the partials (d/dM, d/da, d/df, d/dq) of :meth:`fuel_mass_flow`.
+
+        Units [kg/s, kg/m, kg/s, kg/(s Pa)]. d/da = m ∂/∂X and d/df = C (∂/∂Y + a ∂/∂X)
+        from the polar's parts; d/dM and d/dq central differences (``DIFFERENCE_STEP``).
+        """
+        mach, a, f, q = _broadcast(mach, acceleration, fuel_fraction, dynamic_pressure)
+        mass = self._empty + f * self._capacity
+        _flow, along_force, along_mass = self._flow_and_partials(mach, a, f, q)
+        d_a = mass * along_force
+        d_f = self._capacity * (along_mass + a * along_force)
+        d_mach = self._difference((mach, a, f, q), 0, self.model.mach_range)
+        d_q = self._difference((mach, a, f, q), 3, self.model.dynamic_pressure_range)
+        return d_mach, d_a, d_f, d_q
+
+    def _difference(self, point, index: int, bounds) -> np.ndarray:
+        """Central difference of the flow along argument ``index``, within ``bounds``."""
+        low, high = bounds
+        if not high > low:
+            return np.zeros_like(point[1])
+        value = point[index]
+        step = DIFFERENCE_STEP * (high - low)
+        up, down = np.minimum(value + step, high), np.maximum(value - step, low)
+        above, below = list(point), list(point)
+        above[index], below[index] = up, down
+        return (self.fuel_mass_flow(*above) - self.fuel_mass_flow(*below)) / (up - down)
+
+    def turn_curvature(self, mach, acceleration, fuel_fraction, dynamic_pressure
+                       ) -> np.ndarray:
+        """d²mdot/dν² = m² K of a node's equivalent points at ν = 1 [kg/s].
+
+        The flow of a node of tangential acceleration a at mass ratio ν (mass ν m at a / ν)
+        is a parabola in ν with this curvature: the polar's, never negative.
+        """
+        mach, a, f, q = _broadcast(mach, acceleration, fuel_fraction, dynamic_pressure)
+        mass = self._empty + f * self._capacity
+        return mass**2 * self.mass_curvature(mach, a * mass, q)
+
+    def fraction_residuals(self, mach, acceleration, dynamic_pressure) -> np.ndarray:
+        """Return the polar less the model at each of the model's fractions, same a [kg/s].
+
+        Shape (..., n_f): how far the polar's line departs from the map where the map has
+        data.
+        """
+        mach, a, q = _broadcast(mach, acceleration, dynamic_pressure)
+        fractions = self._fractions
+        shape = (*a.shape, fractions.size)
+        args = [np.broadcast_to(v[..., None], shape) for v in (mach, a)]
+        polar = self.fuel_mass_flow(args[0], args[1], np.broadcast_to(fractions, shape),
+                                    np.broadcast_to(q[..., None], shape))
+        model = self.model.fuel_mass_flow(args[0], args[1], np.broadcast_to(fractions, shape),
+                                          np.broadcast_to(q[..., None], shape))
+        return polar - np.asarray(model, dtype=float)
+
+    def __getattr__(self, name):
+        # the envelope, modes, capacity, ranges, empty mass... are the model's
+        if name == "model":
+            raise AttributeError(name)
+        return getattr(self.model, name)
+
+    def __repr__(self) -> str:
+        return f"LiftPolar({self.model!r})"
