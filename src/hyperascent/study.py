@@ -474,7 +474,10 @@ def run_ascent_study(out_dir, vehicle="max1a", grid: StudyGrid = DEMO_GRID, *,
                   "surrogate degree in a": surrogate.degree,
                   "starting fuel fraction": ", ".join(f"{f:g}"
                                                       for f in grid.fuel_fraction_starts),
-                  "nodes": f"{grid.nodes}, evenly spaced in {grid.spacing}"},
+                  "nodes": f"{grid.nodes}, evenly spaced in {grid.spacing}",
+                  "fuel flow across fuel fractions": (
+                      "a drag polar in the lift (LiftPolar: curvature from drag due to lift)"
+                      if grid.lift_polar else "the surrogate's")},
         simulation=simulation, simulation_message=message,
         free_altitude=free_a, free_altitude_message=message_a,
         free_altitude_runs=free.get("constant", ()),

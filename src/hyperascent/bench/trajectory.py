@@ -53,7 +53,7 @@ def fuel_flow(acceleration, fuel_fraction):
 
 
 def closed_form_map(mach=(7.0, 7.5, 8.0, 8.5, 9.0), acceleration=(0.0, 1.0, 2.0, 3.0, 4.0, 5.0),
-                    fuel_fraction=(0.0, 0.5, 1.0), dynamic_pressure=100e3):
+                    fuel_fraction=(0.0, 0.5, 1.0), dynamic_pressure=100e3, alpha=None):
     """Build an operating map of the closed-form fuel flow, as ``maps.runner.map_dataset`` does.
 
     Parameters
@@ -61,6 +61,9 @@ def closed_form_map(mach=(7.0, 7.5, 8.0, 8.5, 9.0), acceleration=(0.0, 1.0, 2.0,
     mach, acceleration, fuel_fraction, dynamic_pressure : array_like
         Grid axes [-], [m/s^2], [-], [Pa]. Points above :data:`A_MAX` are
         infeasible (reason: an equivalence-ratio limit).
+    alpha : callable, optional
+        ``alpha(a [m/s^2], f [-]) -> rad`` recorded as the trims' angle of attack (for
+        :class:`~hyperascent.trajectory.LiftPolar`); default none recorded.
 
     Returns
     -------
@@ -80,6 +83,8 @@ def closed_form_map(mach=(7.0, 7.5, 8.0, 8.5, 9.0), acceleration=(0.0, 1.0, 2.0,
         if a <= A_MAX:
             record.update(status="trimmed", converged=True, reason="converged", mode="scram",
                           fuel_mass_flow=float(fuel_flow(a, f)), evaluations=10)
+            if alpha is not None:
+                record.update(alpha=float(alpha(a, f)))
         else:
             record.update(status="infeasible", reason="at a limit: equivalence ratio")
         records[point] = record
@@ -228,6 +233,27 @@ def run_trajectory_benchmarks(repeats: int = 3, nodes: int = 50) -> list[dict]:
                                 "Ipopt first): Mach 7 -> 13, n = 11",
                         **timing, "per_second": 1.0 / timing["median"],
                         "fuel_used": float(trajectories["free", "own_turn", "ipopt"].fuel_used)})
+    # the own-turn optimum on the drag polar in the lift (LiftPolar: 3 map fractions per
+    # evaluation, its curvature from the fitted α; α rising with the mass, as lift must)
+    from hyperascent.trajectory import LiftPolar
+
+    polar = LiftPolar(Surrogate.from_map(
+        closed_form_map(mach=np.linspace(7.0, 13.0, 13), acceleration=np.arange(0.0, 7.0),
+                        fuel_fraction=(0.0, 0.5, 1.0),
+                        alpha=lambda a, f: 0.02 + 0.02 * f + 0.002 * a),
+        empty_mass=EMPTY_MASS))
+    point = (np.linspace(7.2, 12.8, 26), np.full(26, 2.0), np.full(26, 0.5), np.full(26, 100e3))
+    gradient = time_call(lambda: polar.fuel_mass_flow_gradient(*point), repeats=repeats)
+    results.append({"name": "LiftPolar fuel_mass_flow_gradient at 26 points", **gradient,
+                    "per_second": 1.0 / gradient["median"]})
+
+    def solve_polar():
+        trajectories["polar"] = optimize_ascent(polar, 7.0, 13.0, 100e3, method="direct",
+                                                nodes=26, own_turn=True)
+    timing = time_call(solve_polar, repeats=1, warmup=0)
+    results.append({"name": "optimize_ascent direct on its own turns on LiftPolar: Mach 7 -> 13, "
+                            "n = 26", **timing, "per_second": 1.0 / timing["median"],
+                    "fuel_used": float(trajectories["polar"].fuel_used)})
     sim = time_call(lambda: simulate(TankOnly(), best, trim_function=closed_form_trim),
                     repeats=repeats)
     results.append({"name": f"simulate (closed-form trims, {2 * nodes - 1} samples)", **sim,

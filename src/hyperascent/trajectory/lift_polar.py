@@ -19,12 +19,16 @@ map:
 
 - **K**, the curvature in the mass at fixed tangential force. The lift is L = Y Q,
   Q = F_n / m the normal force per unit mass of the map's constant-q climb
-  (:class:`~._free_normal.MapTurn`). A pressure-dominated body whose resultant is normal
-  to it has D = L tan α and, with α linear in L, d²D/dL² = 2 dα/dL (Anderson,
-  *Hypersonic and High-Temperature Gas Dynamics*, §14.3, Newtonian flat plate; the same
-  D_i = L² / (C_Lα q S) of linear theory). The extra drag is extra tangential force,
+  (:class:`~._free_normal.MapTurn`). A body whose pressure resultant is normal to it has
+  D = L tan α (the flat plate of Newtonian theory, Anderson, *Hypersonic and
+  High-Temperature Gas Dynamics*, ch. 3), so d²D/dL² = 2 dα/dL + L d²α/dL² (small α),
+  and with α linear in L the drag due to lift of linear theory, D_i = L² / (C_Lα q S),
+  d²D/dL² = 2 dα/dL. MAX-1B's trimmed α is linear in the lift at fixed X: across the
+  map's fractions its second difference is 1–3 % of its first at Mach 5–6 (Newtonian
+  α ∝ √L would give −7.6 %, and L α'' / 2α' = −1/4). The extra drag is extra tangential force,
   paid at the engine's marginal cost ∂mdot/∂F_t = (∂mdot/∂a) / (m (1 + g k)), k the
-  climb's slope (sin γ_q = a k, Eq. 10). So
+  climb's slope (sin γ_q = a k, Eq. 10) and g the US 1976 gravity at its altitude
+  (:func:`~._free_gravity.gravity`). So
 
       K = (∂mdot/∂a) / (m (1 + g k)) · 2 (dα/dL) · (dL/dY)²,
 
@@ -57,15 +61,12 @@ from collections import OrderedDict
 import numpy as np
 
 from hyperascent.errors import InputError
+from hyperascent.trajectory._free_gravity import gravity
 from hyperascent.trajectory._free_normal import MapTurn
 from hyperascent.trajectory._optimize_path import speed_and_altitude
 from hyperascent.trajectory.protocol import FuelFlowModel
 
 __all__ = ["LiftPolar"]
-
-#: Standard gravity for the climb factor 1 + g k [m/s^2] (the map's trims use the
-#: gravitation of the WGS84 model; g k is a 3 % term).
-STANDARD_GRAVITY = 9.80665
 
 #: How many (M, q) arrays' constant-q climbs are kept (:meth:`LiftPolar._climb`).
 CLIMB_CACHE = 32
@@ -129,14 +130,20 @@ class LiftPolar:
         self._climbs: OrderedDict = OrderedDict()
 
     # --- the polar's parts ------------------------------------------------------------
-    def _node_flows(self, mach, force, q):
-        """(s_j, ds_j/dX) at the map's fractions, shape (..., n_f) [kg/s, kg/(s N)]."""
+    def _node_flows(self, mach, force, q, slopes: bool = True):
+        """(s_j, ds_j/dX or None) at the map's fractions, shape (..., n_f) [kg/s, kg/(s N)].
+
+        Past the acceleration axis s_j is the model's first-order extension in a.
+        """
         a = force[..., None] / self._masses
         near = np.clip(a, self._a_low, self._a_high)
         args = (mach[..., None], near, self._fractions, q[..., None])
         flow = np.asarray(self.model.fuel_mass_flow(*args), dtype=float)
+        past = a - near
+        if not slopes and not np.any(past != 0.0):
+            return flow, None
         slope = np.asarray(self.model.fuel_mass_flow_gradient(*args)[1], dtype=float)
-        return flow + slope * (a - near), slope / self._masses
+        return flow + slope * past, slope / self._masses
 
     def mass_curvature(self, mach, force, dynamic_pressure) -> np.ndarray:
         """K = ∂²mdot/∂m² at fixed tangential force X = a m [kg/s per kg²] (module notes).
@@ -154,7 +161,7 @@ class LiftPolar:
         mass = self._mean_mass
         a = np.clip(force / mass, self._a_low, self._a_high)
         fraction = (mass - self._empty) / self._capacity
-        climb = self._climb(mach, q)
+        climb, gravity_here = self._climb(mach, q)
         normal, normal_slope = climb.normal(a)
         lift_per_mass = normal - a * normal_slope  # dL/dY at fixed X [m/s^2]
         flow_slope = np.asarray(self.model.fuel_mass_flow_gradient(mach, a, fraction, q)[1],
@@ -162,20 +169,21 @@ class LiftPolar:
         alpha = self.model.gradient("alpha", mach, a, fraction, q)
         alpha_per_mass = (-(a / mass) * np.asarray(alpha[1], dtype=float)
                           + np.asarray(alpha[2], dtype=float) / self._capacity)
-        marginal = flow_slope / (mass * (1.0 + STANDARD_GRAVITY * climb.slope))
+        marginal = flow_slope / (mass * (1.0 + gravity_here * climb.slope))
         curvature = marginal * 2.0 * alpha_per_mass * lift_per_mass
         return np.maximum(curvature, 0.0)
 
-    def _climb(self, mach, q) -> MapTurn:
-        """Return the map's constant-q climb at (M, q), kept for the last ``CLIMB_CACHE`` arrays.
+    def _climb(self, mach, q) -> tuple[MapTurn, np.ndarray]:
+        """Return the map's constant-q climb at (M, q) and g there [m/s^2], cached.
 
-        It depends on (M, q) alone, and solvers ask at the same nodes again and again.
+        Both depend on (M, q) alone, and solvers ask at the same nodes again and again:
+        the last ``CLIMB_CACHE`` arrays are kept.
         """
         key = (mach.shape, mach.tobytes(), q.tobytes())
         climb = self._climbs.get(key)
         if climb is None:
             speed, altitude = speed_and_altitude(q, mach)
-            climb = MapTurn.at(mach, speed, altitude, q)
+            climb = (MapTurn.at(mach, speed, altitude, q), gravity(altitude))
             self._climbs[key] = climb
             if len(self._climbs) > CLIMB_CACHE:
                 self._climbs.popitem(last=False)
@@ -217,7 +225,7 @@ class LiftPolar:
         mach, a, f, q = _broadcast(mach, acceleration, fuel_fraction, dynamic_pressure)
         mass = self._empty + f * self._capacity
         force = a * mass
-        flows, _slopes = self._node_flows(mach, force, q)
+        flows, _slopes = self._node_flows(mach, force, q, slopes=False)
         weights, _ws, polar, _ps = self._weights(mass)
         return np.sum(weights * flows, axis=-1) + self.mass_curvature(mach, force, q) * polar
 

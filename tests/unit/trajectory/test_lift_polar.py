@@ -254,3 +254,32 @@ def test_own_turn_optimum_on_the_polar_converges_in_the_nodes(max1b_layered):
     changes = np.abs(np.diff(fuel))
     assert changes[1] < 0.1 and changes[2] < 0.06
     assert changes[2] < changes[1] < changes[0]
+
+
+@pytest.mark.slow
+def test_free_own_turn_path_a_on_the_polar_flown_in_time(max1b_layered):
+    """Free path A (ends free, q 50–100 kPa) on its own turns on the polar, 0.5 m/s² below the
+    envelope (EnvelopeMargin), 11 nodes, Ipopt: it converges below the own-turn optimum at
+    100 kPa (measured 1926.26 against 1930.84 kg) with its turns smooth (ν 0.98, then one
+    pull-up of 1.19 easing to 1.0: the sign of Δν changes twice, not at every node). Flown in
+    time by the full MAX-1B, on its own turns, every one of its 21 trims converges; it burns
+    1920.73 kg, −0.29 % of its prediction, and the node flows are within 1.35 % of the
+    polar's (0.54 % RMS; the surrogate's: 1.73 %, 0.67 %). About 5 minutes."""
+    from hyperascent.trajectory import EnvelopeMargin, normal_balance, simulate
+    from hyperascent.vehicle import load_vehicle
+
+    model = EnvelopeMargin(LiftPolar(max1b_layered), 0.5)
+    path = optimize_ascent(model, 4.5, 7.0, "free", 0.5, nodes=11, own_turn=True,
+                           solver="ipopt", starts=4)
+    assert path.converged and "concave" not in path.message
+    constant = optimize_ascent(model, 4.5, 7.0, 100e3, 0.5, nodes=11, own_turn=True,
+                               solver="ipopt", starts=4)
+    assert path.fuel_used < constant.fuel_used
+    nu = normal_balance(path, model).mass_ratio
+    assert np.count_nonzero(np.diff(np.sign(np.diff(nu)))) <= 2
+    flown = simulate(load_vehicle("max1b"), path)
+    assert bool(np.all(flown.converged))
+    assert abs(flown.fuel_used / path.fuel_used - 1.0) < 0.01
+    nodes = np.asarray(flown.fuel_mass_flow)[np.asarray(flown.is_node)]
+    relative = nodes / np.asarray(flown.predicted_fuel_mass_flow) - 1.0
+    assert np.abs(relative).max() < 0.02
