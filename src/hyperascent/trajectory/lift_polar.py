@@ -42,9 +42,10 @@ map:
   ½ K (Y_j − Ȳ)²: the map's own level and slope in the lift, its curvature replaced.
 
 Checked against the full MAX-1B trimmed on three turns (ν = 0.85, 1, 1.15 at constant
-tangential force): the predicted second differences are 0.021, 0.081 and 0.077 kg/s
-against the trims' 0.035, 0.058 and 0.067 (the fit's: −0.003, −0.66, −0.56;
-``tests/unit/trajectory/test_lift_polar.py``).
+tangential force) at nine points across its map: the polar's second difference is 0.54–1.42
+of the trims' (median 0.68; drag due to lift alone leaves out the elevon's trim drag and
+the engine's response to α) and always positive, where the surrogate's is −11.5 to +3.4
+times it (``tests/unit/trajectory/test_lift_polar.py``).
 
 Along a node's equivalent points, Y = ν m at fixed X, so the priced flow is convex in ν
 with d²mdot/dν² = m² K >= 0: an optimiser gains nothing by alternating turns. At ν = 1
@@ -142,8 +143,17 @@ class LiftPolar:
         past = a - near
         if not slopes and not np.any(past != 0.0):
             return flow, None
-        slope = np.asarray(self.model.fuel_mass_flow_gradient(*args)[1], dtype=float)
+        slope = self._partial("fuel_mass_flow", "acceleration", *args)
         return flow + slope * past, slope / self._masses
+
+    def _partial(self, name: str, along: str, *point) -> np.ndarray:
+        """One partial of the model's ``name`` (its ``derivative``, else its gradient's)."""
+        if hasattr(self.model, "derivative"):
+            return np.asarray(self.model.derivative(name, along, *point), dtype=float)
+        index = ("mach", "acceleration", "fuel_fraction", "dynamic_pressure").index(along)
+        gradient = (self.model.fuel_mass_flow_gradient(*point) if name == "fuel_mass_flow"
+                    else self.model.gradient(name, *point))
+        return np.asarray(gradient[index], dtype=float)
 
     def mass_curvature(self, mach, force, dynamic_pressure) -> np.ndarray:
         """K = ∂²mdot/∂m² at fixed tangential force X = a m [kg/s per kg²] (module notes).
@@ -164,11 +174,10 @@ class LiftPolar:
         climb, gravity_here = self._climb(mach, q)
         normal, normal_slope = climb.normal(a)
         lift_per_mass = normal - a * normal_slope  # dL/dY at fixed X [m/s^2]
-        flow_slope = np.asarray(self.model.fuel_mass_flow_gradient(mach, a, fraction, q)[1],
-                                dtype=float)
-        alpha = self.model.gradient("alpha", mach, a, fraction, q)
-        alpha_per_mass = (-(a / mass) * np.asarray(alpha[1], dtype=float)
-                          + np.asarray(alpha[2], dtype=float) / self._capacity)
+        point = (mach, a, fraction, q)
+        flow_slope = self._partial("fuel_mass_flow", "acceleration", *point)
+        alpha_per_mass = (-(a / mass) * self._partial("alpha", "acceleration", *point)
+                          + self._partial("alpha", "fuel_fraction", *point) / self._capacity)
         marginal = flow_slope / (mass * (1.0 + gravity_here * climb.slope))
         curvature = marginal * 2.0 * alpha_per_mass * lift_per_mass
         return np.maximum(curvature, 0.0)

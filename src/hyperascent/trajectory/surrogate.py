@@ -367,6 +367,45 @@ class Surrogate:
         d_q = np.sum(self._coefficients(c, q, f, M, 0) * powers, axis=-1)
         return tuple(g.reshape(shape) for g in (d_mach, d_acc, d_fuel, d_q))
 
+    def derivative(self, name: str, along: str, mach, acceleration, fuel_fraction,
+                   dynamic_pressure) -> np.ndarray:
+        """One analytic partial derivative of :meth:`evaluate`, that of :meth:`gradient`.
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`variables`.
+        along : str
+            ``"mach"``, ``"acceleration"``, ``"fuel_fraction"`` or ``"dynamic_pressure"``.
+        mach, acceleration, fuel_fraction, dynamic_pressure : array_like
+            M [-], a [m/s^2], f [-], q [Pa], each in its range (they broadcast).
+
+        Returns
+        -------
+        numpy.ndarray
+            ∂y/∂(along) in the unit of :meth:`gradient`'s entry; only that one entry is
+            computed (a quarter of its spline weights, or less).
+        """
+        axes = {"dynamic_pressure": 0, "fuel_fraction": 1, "mach": 2, "acceleration": None}
+        if along not in axes:
+            raise InputError("along", along, "mach, acceleration, fuel_fraction or "
+                             "dynamic_pressure")
+        c = self._variable(name)
+        shape, x = self._query(mach=mach, acceleration=acceleration,
+                               fuel_fraction=fuel_fraction, dynamic_pressure=dynamic_pressure)
+        q, f, M = x["dynamic_pressure"], x["fuel_fraction"], x["mach"]
+        t = self._t(x["acceleration"])
+        terms = c.shape[-1]
+        powers = vandermonde(t, terms)
+        if axes[along] is not None:
+            value = np.sum(self._coefficients(c, q, f, M, axes[along]) * powers, axis=-1)
+        else:
+            k = np.arange(terms)
+            slopes = np.concatenate([np.zeros((t.size, 1)), k[1:] * powers[:, :-1]], axis=1)
+            value = (np.sum(self._coefficients(c, q, f, M) * slopes, axis=-1)
+                     / self._tables.acceleration_scale)
+        return value.reshape(shape)
+
     def fuel_mass_flow(self, mach, acceleration, fuel_fraction, dynamic_pressure) -> np.ndarray:
         """Fuel mass flow of the trimmed vehicle, mdot_f(M, a, f, q) [kg/s] (:meth:`evaluate`).
 
