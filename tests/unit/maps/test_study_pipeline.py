@@ -110,11 +110,11 @@ def test_bad_grid_is_named():
                                                       fuel_fraction_start=0.8))
     with pytest.raises(InputError, match=r"grid\.mach"):
         run_ascent_study("unused", "max1a", StudyGrid(mach=(8.0,)))
-    with pytest.raises(InputError, match="grid.fuel_fraction .*two or more fuel fractions"):
+    with pytest.raises(InputError, match=r"grid\.fuel_fraction .*two or more fuel fractions"):
         run_ascent_study("unused", "max1a", StudyGrid(fuel_fraction=(0.5,),
                                                       fuel_fraction_start=0.5,
                                                       lift_polar=True))
-    with pytest.raises(InputError, match="grid.lift_polar"):
+    with pytest.raises(InputError, match=r"grid\.lift_polar"):
         run_ascent_study("unused", "max1a", StudyGrid(lift_polar="yes"))
 
 
