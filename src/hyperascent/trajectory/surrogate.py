@@ -351,21 +351,28 @@ class Surrogate:
         tuple of numpy.ndarray
             (∂y/∂M [y], ∂y/∂a [y s^2/m], ∂y/∂f [y], ∂y/∂q [y/Pa]), y in its map unit.
         """
-        c = self._variable(name)
-        shape, x = self._query(mach=mach, acceleration=acceleration,
-                               fuel_fraction=fuel_fraction, dynamic_pressure=dynamic_pressure)
-        q, f, M = x["dynamic_pressure"], x["fuel_fraction"], x["mach"]
-        t = self._t(x["acceleration"])
-        terms = c.shape[-1]
-        powers = vandermonde(t, terms)
-        k = np.arange(terms)
-        slopes = np.concatenate([np.zeros((t.size, 1)), k[1:] * powers[:, :-1]], axis=1)
-        ck = self._coefficients(c, q, f, M)
+        c, shape, (q, f, M), powers = self._prepared(name, mach, acceleration, fuel_fraction,
+                                                     dynamic_pressure)
         d_mach = np.sum(self._coefficients(c, q, f, M, 2) * powers, axis=-1)
-        d_acc = np.sum(ck * slopes, axis=-1) / self._tables.acceleration_scale
+        d_acc = self._slope(self._coefficients(c, q, f, M), powers)
         d_fuel = np.sum(self._coefficients(c, q, f, M, 1) * powers, axis=-1)
         d_q = np.sum(self._coefficients(c, q, f, M, 0) * powers, axis=-1)
         return tuple(g.reshape(shape) for g in (d_mach, d_acc, d_fuel, d_q))
+
+    def _prepared(self, name: str, mach, acceleration, fuel_fraction, dynamic_pressure):
+        """(coefficients, shape, (q, f, M) flat, powers of t) of a checked query."""
+        c = self._variable(name)
+        shape, x = self._query(mach=mach, acceleration=acceleration,
+                               fuel_fraction=fuel_fraction, dynamic_pressure=dynamic_pressure)
+        axes = (x["dynamic_pressure"], x["fuel_fraction"], x["mach"])
+        return c, shape, axes, vandermonde(self._t(x["acceleration"]), c.shape[-1])
+
+    def _slope(self, ck: np.ndarray, powers: np.ndarray) -> np.ndarray:
+        """Σ_k k c_k t^(k-1) / a_h: the polynomial's slope in a."""
+        k = np.arange(powers.shape[-1])
+        slopes = np.concatenate([np.zeros((powers.shape[0], 1)), k[1:] * powers[:, :-1]],
+                                axis=1)
+        return np.sum(ck * slopes, axis=-1) / self._tables.acceleration_scale
 
     def derivative(self, name: str, along: str, mach, acceleration, fuel_fraction,
                    dynamic_pressure) -> np.ndarray:
@@ -390,20 +397,12 @@ class Surrogate:
         if along not in axes:
             raise InputError("along", along, "mach, acceleration, fuel_fraction or "
                              "dynamic_pressure")
-        c = self._variable(name)
-        shape, x = self._query(mach=mach, acceleration=acceleration,
-                               fuel_fraction=fuel_fraction, dynamic_pressure=dynamic_pressure)
-        q, f, M = x["dynamic_pressure"], x["fuel_fraction"], x["mach"]
-        t = self._t(x["acceleration"])
-        terms = c.shape[-1]
-        powers = vandermonde(t, terms)
-        if axes[along] is not None:
-            value = np.sum(self._coefficients(c, q, f, M, axes[along]) * powers, axis=-1)
+        c, shape, (q, f, M), powers = self._prepared(name, mach, acceleration, fuel_fraction,
+                                                     dynamic_pressure)
+        if axes[along] is None:
+            value = self._slope(self._coefficients(c, q, f, M), powers)
         else:
-            k = np.arange(terms)
-            slopes = np.concatenate([np.zeros((t.size, 1)), k[1:] * powers[:, :-1]], axis=1)
-            value = (np.sum(self._coefficients(c, q, f, M) * slopes, axis=-1)
-                     / self._tables.acceleration_scale)
+            value = np.sum(self._coefficients(c, q, f, M, axes[along]) * powers, axis=-1)
         return value.reshape(shape)
 
     def fuel_mass_flow(self, mach, acceleration, fuel_fraction, dynamic_pressure) -> np.ndarray:
