@@ -36,7 +36,7 @@ map:
   fitted ``alpha`` and fuel flow: first derivatives only, which a map resolves (dα/dL
   of MAX-1B's two maps agree to 0.6 %). It is clipped at 0 (a heavier vehicle never
   needs less drag to hold the same forces). The fuel flow's own curvature in the thrust
-  (∂²mdot/∂F_t², of relative size α L / F_t, 4–10 % on MAX-1B) is left out.
+  (∂²mdot/∂F_t² (dD/dν)², 1–10 % of K at five points of MAX-1B's map) is left out.
 - **b_0, b_1**, the least-squares line through the model's flows at the map's fractions
   f_j at the same X (a_j = X / Y_j, linear past the acceleration axis) less the polar's
   ½ K (Y_j − Ȳ)²: the map's own level and slope in the lift, its curvature replaced.
@@ -50,8 +50,8 @@ times it (``tests/unit/trajectory/test_lift_polar.py``).
 Along a node's equivalent points, Y = ν m at fixed X, so the priced flow is convex in ν
 with d²mdot/dν² = m² K >= 0: an optimiser gains nothing by alternating turns. At ν = 1
 the flow departs from the model's by the line's residual at the node's fraction (the
-map's noise in Y, 0.1–0.6 % on MAX-1B). The envelope, modes and everything else are the
-model's.
+map's noise in Y: 0.67 % RMS at the fractions over MAX-1B's map). The envelope, modes and
+everything else are the model's.
 """
 
 from __future__ import annotations
@@ -72,7 +72,8 @@ __all__ = ["LiftPolar"]
 #: How many (M, q) arrays' constant-q climbs are kept (:meth:`LiftPolar._climb`).
 CLIMB_CACHE = 32
 
-#: Relative step of the central differences of K in X and of the flow in M and q [-].
+#: Step of the central differences of K in X and of the flow in M and q, as a share of
+#: the axis's span (X: the mean fraction mass times the acceleration axis) [-].
 DIFFERENCE_STEP = 1e-5
 
 
@@ -220,7 +221,7 @@ class LiftPolar:
         curvature = self.mass_curvature(mach, force, q)
         weights, weight_slope, polar, polar_slope = self._weights(mass)
         flow = np.sum(weights * flows, axis=-1) + curvature * polar
-        step = DIFFERENCE_STEP * np.maximum(np.abs(force), self._mean_mass)
+        step = DIFFERENCE_STEP * self._mean_mass * (self._a_high - self._a_low)  # [N]
         curvature_slope = (self.mass_curvature(mach, force + step, q)
                            - self.mass_curvature(mach, force - step, q)) / (2.0 * step)
         along_force = np.sum(weights * slopes, axis=-1) + curvature_slope * polar
