@@ -259,7 +259,7 @@ def test_a_map_on_one_fraction_or_without_empty_mass_is_named():
 @pytest.mark.slow
 def test_own_turn_optimum_on_the_polar_converges_in_the_nodes(max1b_layered):
     """100 kPa, half tanks, Ipopt, 4 starts on 26/51/101/201 nodes: on the polar the change
-    falls to 0.03 kg (1896.2413, 1895.6861, 1895.6310, 1895.5989 kg measured); on the
+    falls to 0.03 kg (1896.2410, 1895.6858, 1895.6306, 1895.5986 kg measured); on the
     surrogate it does not (1898.2972, 1897.6003, 1896.2658, 1895.5446 kg: changes of 0.70,
     1.33 and 0.72 kg, the fine grids alternating their turns). About a minute."""
     polar = LiftPolar(max1b_layered)
