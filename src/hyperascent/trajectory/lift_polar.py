@@ -62,6 +62,7 @@ from collections import OrderedDict
 import numpy as np
 
 from hyperascent.errors import InputError
+from hyperascent.trajectory._delegate import Delegating
 from hyperascent.trajectory._free_gravity import gravity
 from hyperascent.trajectory._free_normal import MapTurn
 from hyperascent.trajectory._optimize_path import speed_and_altitude
@@ -82,14 +83,14 @@ def _broadcast(*values) -> list[np.ndarray]:
         *(np.asarray(v, dtype=float) for v in values))]
 
 
-class LiftPolar:
+class LiftPolar(Delegating):
     """``model`` with its fuel flow across fuel fractions a drag polar in the lift.
 
     Parameters
     ----------
     model : Surrogate
         A fuel-flow model fitted on at least two fuel fractions, with a fitted
-        ``alpha`` [rad] (``variables``, ``evaluate`` and ``gradient`` of
+        ``alpha`` [rad] (``variables`` and ``derivative`` of
         :class:`~hyperascent.trajectory.surrogate.Surrogate`), ``fuel_fractions`` and a
         finite ``empty_mass`` [kg] and ``fuel_capacity`` [kg].
 
@@ -110,7 +111,7 @@ class LiftPolar:
         if not isinstance(model, FuelFlowModel):
             raise InputError("model", type(model).__name__,
                              "an object with the FuelFlowModel attributes and methods")
-        if "alpha" not in getattr(model, "variables", ()):
+        if "alpha" not in getattr(model, "variables", ()) or not hasattr(model, "derivative"):
             raise InputError("model", type(model).__name__,
                              "a surrogate with a fitted alpha (variables)")
         fractions = np.asarray(getattr(model, "fuel_fractions", ()), dtype=float)
@@ -127,6 +128,10 @@ class LiftPolar:
         self._fractions = fractions
         self._masses = empty + fractions * capacity
         self._mean_mass = float(self._masses.mean())
+        # the least-squares line over the fractions' masses: fixed by them
+        self._deviation = self._masses - self._mean_mass
+        self._weight_slope = self._deviation / float(np.sum(self._deviation**2))
+        self._half_square = 0.5 * self._deviation**2
         self._empty, self._capacity = empty, capacity
         self._a_low, self._a_high = model.acceleration_range
         self._climbs: OrderedDict = OrderedDict()
@@ -148,13 +153,8 @@ class LiftPolar:
         return flow + slope * past, slope / self._masses
 
     def _partial(self, name: str, along: str, *point) -> np.ndarray:
-        """One partial of the model's ``name`` (its ``derivative``, else its gradient's)."""
-        if hasattr(self.model, "derivative"):
-            return np.asarray(self.model.derivative(name, along, *point), dtype=float)
-        index = ("mach", "acceleration", "fuel_fraction", "dynamic_pressure").index(along)
-        gradient = (self.model.fuel_mass_flow_gradient(*point) if name == "fuel_mass_flow"
-                    else self.model.gradient(name, *point))
-        return np.asarray(gradient[index], dtype=float)
+        """One analytic partial of the model's ``name`` (its ``derivative``)."""
+        return np.asarray(self.model.derivative(name, along, *point), dtype=float)
 
     def mass_curvature(self, mach, force, dynamic_pressure) -> np.ndarray:
         """K = ∂²mdot/∂m² at fixed tangential force X = a m [kg/s per kg²] (module notes).
@@ -203,30 +203,26 @@ class LiftPolar:
 
     def _weights(self, mass):
         """Least-squares line weights w_j(Y) and the polar's c(Y), with d/dY of both."""
-        deviation = self._masses - self._mean_mass
-        spread = float(np.sum(deviation**2))
         offset = mass[..., None] - self._mean_mass
-        weights = 1.0 / deviation.size + deviation * offset / spread
-        weight_slope = np.broadcast_to(deviation / spread, weights.shape)
-        half_square = 0.5 * deviation**2
-        polar = 0.5 * offset[..., 0] ** 2 - np.sum(weights * half_square, axis=-1)
-        polar_slope = offset[..., 0] - np.sum(weight_slope * half_square, axis=-1)
+        weights = 1.0 / self._deviation.size + self._weight_slope * offset
+        weight_slope = np.broadcast_to(self._weight_slope, weights.shape)
+        polar = 0.5 * offset[..., 0] ** 2 - np.sum(weights * self._half_square, axis=-1)
+        polar_slope = offset[..., 0] - np.sum(weight_slope * self._half_square, axis=-1)
         return weights, weight_slope, polar, polar_slope
 
-    def _flow_and_partials(self, mach, acceleration, fraction, q):
-        """(mdot, ∂mdot/∂X, ∂mdot/∂Y) at fixed M, q [kg/s, kg/(s N), 1/s]."""
+    def _partials(self, mach, acceleration, fraction, q):
+        """(∂mdot/∂X, ∂mdot/∂Y) at fixed M, q [kg/(s N), 1/s]."""
         mass = self._empty + fraction * self._capacity
         force = acceleration * mass
         flows, slopes = self._node_flows(mach, force, q)
         curvature = self.mass_curvature(mach, force, q)
         weights, weight_slope, polar, polar_slope = self._weights(mass)
-        flow = np.sum(weights * flows, axis=-1) + curvature * polar
         step = DIFFERENCE_STEP * self._mean_mass * (self._a_high - self._a_low)  # [N]
         curvature_slope = (self.mass_curvature(mach, force + step, q)
                            - self.mass_curvature(mach, force - step, q)) / (2.0 * step)
         along_force = np.sum(weights * slopes, axis=-1) + curvature_slope * polar
         along_mass = np.sum(weight_slope * flows, axis=-1) + curvature * polar_slope
-        return flow, along_force, along_mass
+        return along_force, along_mass
 
     # --- the FuelFlowModel contract ---------------------------------------------------
     def fuel_mass_flow(self, mach, acceleration, fuel_fraction, dynamic_pressure
@@ -248,7 +244,7 @@ class LiftPolar:
         """
         mach, a, f, q = _broadcast(mach, acceleration, fuel_fraction, dynamic_pressure)
         mass = self._empty + f * self._capacity
-        _flow, along_force, along_mass = self._flow_and_partials(mach, a, f, q)
+        along_force, along_mass = self._partials(mach, a, f, q)
         d_a = mass * along_force
         d_f = self._capacity * (along_mass + a * along_force)
         d_mach = self._difference((mach, a, f, q), 0, self.model.mach_range)
@@ -285,20 +281,9 @@ class LiftPolar:
         data.
         """
         mach, a, q = _broadcast(mach, acceleration, dynamic_pressure)
-        fractions = self._fractions
-        shape = (*a.shape, fractions.size)
-        args = [np.broadcast_to(v[..., None], shape) for v in (mach, a)]
-        polar = self.fuel_mass_flow(args[0], args[1], np.broadcast_to(fractions, shape),
-                                    np.broadcast_to(q[..., None], shape))
-        model = self.model.fuel_mass_flow(args[0], args[1], np.broadcast_to(fractions, shape),
-                                          np.broadcast_to(q[..., None], shape))
-        return polar - np.asarray(model, dtype=float)
-
-    def __getattr__(self, name):
-        # the envelope, modes, capacity, ranges, empty mass... are the model's
-        if name == "model":
-            raise AttributeError(name)
-        return getattr(self.model, name)
+        point = (mach[..., None], a[..., None], self._fractions, q[..., None])
+        return self.fuel_mass_flow(*point) - np.asarray(self.model.fuel_mass_flow(*point),
+                                                        dtype=float)
 
     def __repr__(self) -> str:
         return f"LiftPolar({self.model!r})"

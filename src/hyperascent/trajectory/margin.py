@@ -23,12 +23,13 @@ import math
 import numpy as np
 
 from hyperascent.errors import InputError
+from hyperascent.trajectory._delegate import Delegating
 from hyperascent.trajectory.protocol import FuelFlowModel
 
 __all__ = ["EnvelopeMargin"]
 
 
-class EnvelopeMargin:
+class EnvelopeMargin(Delegating):
     """``model`` with its envelope a_max(M, f, q) lowered by ``margin`` [m/s²].
 
     Parameters
@@ -78,13 +79,6 @@ class EnvelopeMargin:
         top = self.max_acceleration(mach, fuel_fraction, dynamic_pressure)
         with np.errstate(invalid="ignore"):
             return np.asarray(acceleration, dtype=float) <= top
-
-    def __getattr__(self, name):
-        # everything else is the model's: the fuel flow and its gradient, the capacity and
-        # ranges of the FuelFlowModel contract, the empty mass, modes, cross-validation...
-        if name == "model":
-            raise AttributeError(name)
-        return getattr(self.model, name)
 
     def __repr__(self) -> str:
         return f"EnvelopeMargin({self.model!r}, margin={self.margin:g} m/s^2)"
