@@ -31,6 +31,7 @@ import numpy as np
 
 from hyperascent.errors import InputError, require_in_range
 from hyperascent.flight._broyden import EDGE_REASON, broyden_solve
+from hyperascent.flight._trim_start import tangential_start
 from hyperascent.flight.condition import Controls, FlightCondition
 from hyperascent.flight.constant_q import flight_path_angle as constant_q_gamma
 from hyperascent.flight.constant_q import flight_path_rate as constant_q_gamma_rate
@@ -43,7 +44,8 @@ from hyperascent.flight.forces import (
 )
 from hyperascent.flight.kinematics import steady_body_rates
 
-__all__ = ["START_EQUIVALENCE_RATIOS", "UNKNOWNS", "TrimResult", "TrimSettings", "trim"]
+__all__ = ["RESTARTED_REASONS", "START_EQUIVALENCE_RATIOS", "UNKNOWNS", "TrimResult",
+           "TrimSettings", "trim"]
 
 #: The trim unknowns v, in order (Eq. 7).
 UNKNOWNS = ("alpha", "roll_angle", "equivalence_ratio", "elevon", "aileron", "rudder")
@@ -53,6 +55,9 @@ _AILERON_SHARE = math.radians(2.0)
 #: (a dual-mode engine can have none between its scram limit and its ram band, e.g. MAX-1B at
 #: Mach 4.5, ER 0.5: docs/engine.md); the first with a solution starts the trim [-].
 START_EQUIVALENCE_RATIOS = (0.3, 0.2, 0.7, 1.0, 0.1, 1.5)
+#: Verdicts of a trim from the default start that restart it once from the tangential
+#: balance in ER (:mod:`hyperascent.flight._trim_start`): the solver stopped, not a limit.
+RESTARTED_REASONS = ("stalled", "no convergence")
 #: The trim equations, in order (Eq. 8).
 EQUATIONS = ("speed_rate", "flight_path_rate", "heading_rate", "roll_acceleration",
              "pitch_acceleration", "yaw_acceleration")
@@ -231,6 +236,34 @@ def _engine_limit(failures, v, reason: str) -> str:
             f"{float(v[2]):.3g}: {why} ({reason})")
 
 
+def _restart_from_balance(first, solve, residual, lower, upper, engine_failures):
+    """Trim once more from where the first solve stopped, its ER at the tangential balance.
+
+    :mod:`hyperascent.flight._trim_start` says why and measures it.
+
+    Returns the restart's result where it converges, else the first one (with
+    the engine failures of the first solve, which its verdict reads), and the
+    evaluations the scan and the restart spent.
+    """
+    failures = list(engine_failures)
+    count = 0
+
+    def speed_residual(v):
+        nonlocal count
+        count += 1
+        return residual(np.clip(v, lower, upper))[0]
+
+    balanced = tangential_start(speed_residual, first.x, lower, upper)
+    if balanced is None:
+        engine_failures[:] = failures
+        return first, count
+    second = solve(balanced)
+    if second.converged:
+        return second, count + first.evaluations
+    engine_failures[:] = failures
+    return first, count + second.evaluations
+
+
 def trim(vehicle, mach: float, dynamic_pressure: float, acceleration: float = 0.0,
          fuel_fraction: float = 1.0, *, flight_path_angle: float | None = None,
          flight_path_rate: float | None = None, heading_rate: float = 0.0,
@@ -260,7 +293,11 @@ def trim(vehicle, mach: float, dynamic_pressure: float, acceleration: float = 0.
         delta_e, delta_a, delta_r]. Default alpha = 2 deg, ER = 0.5, rest 0; where
         the engine has no solution at that ER, the first of
         :data:`START_EQUIVALENCE_RATIOS` that has one (the failed starts count
-        as evaluations).
+        as evaluations). A trim from the default start that stalls or runs out of
+        evaluations starts once more from where it stopped, with the ER of the
+        tangential balance there (:mod:`hyperascent.flight._trim_start`); the
+        restart's result is returned where it converges, the first verdict
+        otherwise, and ``evaluations`` counts both.
     settings : TrimSettings, optional
     force_settings : ForceSettings, optional
     **position
@@ -325,11 +362,18 @@ def trim(vehicle, mach: float, dynamic_pressure: float, acceleration: float = 0.
             if np.all(np.isfinite(residual(np.clip(v0, lower, upper)))):
                 break
         engine_failures.clear()  # those were at the start's alpha, not steps of the solver
-    solved = broyden_solve(residual, v0, tolerance=settings.tolerance, step=settings.step,
-                           lower=lower, upper=upper,
-                           max_evaluations=settings.max_evaluations,
-                           stop_at_edge=settings.stop_at_edge,
-                           stop_at_bound=settings.stop_at_bound)
+    def solve(start):
+        return broyden_solve(residual, start, tolerance=settings.tolerance, step=settings.step,
+                             lower=lower, upper=upper,
+                             max_evaluations=settings.max_evaluations,
+                             stop_at_edge=settings.stop_at_edge,
+                             stop_at_bound=settings.stop_at_bound)
+
+    solved = solve(v0)
+    if initial is None and solved.reason.startswith(RESTARTED_REASONS):
+        solved, extra = _restart_from_balance(solved, solve, residual, lower, upper,
+                                              engine_failures)
+        starts += extra
     v = solved.x
     cond, forces = evaluated[tuple(v)]
     reason = solved.reason
