@@ -69,6 +69,8 @@ def _study(args):
         changes["refine_envelope"] = args.refine_envelope
     if args.lift_polar:
         changes["lift_polar"] = True
+    if args.solver is not None:
+        changes["solver"] = args.solver
     for option, name, low in (("--nodes", "nodes", 2), ("--simulation-nodes",
                                                         "simulation_nodes", 0)):
         value = getattr(args, name)
@@ -102,7 +104,9 @@ def _format(result: dict) -> str:
     lines = [f"{result['study_name']}: {result['study_title']}",
              f"ascent: Mach {result['mach'][0]:g} -> {result['mach'][1]:g} at q = {pressures} kPa"
              f" ({'scram mode' if result['engine_mode'] == 'scram' else 'scram, else ram'})"
-             + ("; the fuel flow a drag polar in the lift" if result.get("lift_polar") else ""),
+             + ("; the fuel flow a drag polar in the lift" if result.get("lift_polar") else "")
+             + (f"; solver {result['solver']}" if result.get("solver", "slsqp") != "slsqp"
+                else ""),
              f"map: {result['trimmed']} of {result['trims']} points trimmed"
              + (f" ({result['seeded']} seeded from an earlier map)" if result["seeded"] else ""),
              f"{'q [kPa]':>8s} {'tanks':>6s}  {'schedule':30s} {'fuel [kg]':>10s} "
@@ -252,6 +256,10 @@ def add_study_parser(subparsers, parser_class=None) -> argparse.ArgumentParser:
                         "written as a drag polar in the lift (hyperascent.trajectory."
                         "LiftPolar), so that own turns are priced convex in the lift "
                         "(needs two or more map fuel fractions)")
+    parser.add_argument("--solver", choices=("slsqp", "ipopt"),
+                        help="solver of every direct optimisation (at each q, on own turns, "
+                        "the free-altitude paths, the schedule flown): slsqp (default) or "
+                        "ipopt (CasADi's Ipopt, exact derivatives)")
     parser.add_argument("--seed-from", metavar="MAP",
                         help="copy the finished points of an earlier map file (same vehicle "
                         "and version) into the study's store first")

@@ -88,6 +88,11 @@ class StudyGrid:
         Optimise on :class:`~hyperascent.trajectory.LiftPolar` of the surrogate (its
         fuel flow across the fuel fractions a drag polar in the lift, so that own turns
         are priced convex in the lift); needs two or more fuel fractions.
+    solver : str
+        Solver of every direct optimisation of the study (at each q, on own turns, the
+        free-altitude paths and the schedule flown in time): ``"slsqp"`` (default) or
+        ``"ipopt"`` (CasADi's Ipopt with exact derivatives; on MAX-1B's LiftPolar it
+        converges free path A where SLSQP does not, session 28).
     """
 
     mach: tuple = (7.0, 8.5, 10.0)
@@ -104,6 +109,7 @@ class StudyGrid:
     free_altitude_bounds: tuple | None = None
     spacing: str = "speed"
     lift_polar: bool = False
+    solver: str = "slsqp"
 
     @property
     def dynamic_pressures(self) -> tuple[float, ...]:
@@ -138,6 +144,10 @@ class StudyGrid:
             raise InputError("grid.engine_mode", self.engine_mode, " or ".join(ENGINE_MODES))
         if self.spacing not in ("speed", "mach"):
             raise InputError("grid.spacing", self.spacing, "speed or mach")
+        from hyperascent.trajectory.optimize import SOLVERS
+
+        if self.solver not in SOLVERS:
+            raise InputError("grid.solver", self.solver, " or ".join(SOLVERS))
         if not isinstance(self.lift_polar, bool | np.bool_):
             raise InputError("grid.lift_polar", self.lift_polar, "True or False")
         if self.lift_polar and len(self.fuel_fraction) < 2:
@@ -192,7 +202,8 @@ def _simulate(vehicle, surrogate, grid: StudyGrid, best, force_settings, progres
     try:
         schedule = optimize_ascent(surrogate, grid.mach[0], grid.mach[-1], best.dynamic_pressure,
                                    best.fuel_fraction_start, method="direct",
-                                   nodes=grid.simulation_nodes, spacing=grid.spacing)
+                                   nodes=grid.simulation_nodes, spacing=grid.spacing,
+                                   solver=grid.solver)
         flown = simulate(vehicle, schedule, progress=progress, trim_function=trim_function,
                          force_settings=force_settings)
     except HyperAscentError as error:
@@ -254,7 +265,7 @@ def _own_turn_rows(surrogate, grid: StudyGrid, runs) -> list[dict]:
         common = {"nodes": grid.nodes, "spacing": grid.spacing, "own_turn": True}
         try:
             own = optimize_ascent(surrogate, grid.mach[0], grid.mach[-1], float(q), start,
-                                  **common)
+                                  solver=grid.solver, **common)
         except HyperAscentError as error:
             row.update(fuel_used_kg=None, message=str(error))
         else:
@@ -330,28 +341,30 @@ def _optimise(surrogate, grid: StudyGrid) -> tuple[list, dict]:
     for q, start in zip(grid.dynamic_pressures, grid.fuel_fraction_starts, strict=True):
         runs += run_study(surrogate, mach=mach, dynamic_pressures=[q],
                           fuel_fraction_start=start, nodes=grid.nodes,
-                          accelerations=grid.constant_accelerations, spacing=grid.spacing)
+                          accelerations=grid.constant_accelerations, spacing=grid.spacing,
+                          solver=grid.solver)
     free = {}
     if grid.free_altitude_bounds is not None:
         start = grid.fuel_fraction_starts[-1]  # the paper's paths start at the highest q's load
         path, constant, message = run_free_altitude(
             surrogate, mach=mach, fuel_fraction_start=start, nodes=grid.nodes,
-            bounds=grid.free_altitude_bounds)
+            bounds=grid.free_altitude_bounds, solver=grid.solver)
         free["A"] = (path, message)
         free["constant"] = constant
         free["B"] = run_fixed_ends(surrogate, mach=mach, fuel_fraction_start=start,
-                                   nodes=grid.nodes, bounds=grid.free_altitude_bounds)
+                                   nodes=grid.nodes, bounds=grid.free_altitude_bounds,
+                                   solver=grid.solver)
         if math.isfinite(getattr(surrogate, "empty_mass", math.nan)):  # on their own turns
             # each started from its map-turn path above, not solved again
             own_a, _, message = run_free_altitude(
                 surrogate, mach=mach, fuel_fraction_start=start, nodes=grid.nodes,
                 bounds=grid.free_altitude_bounds, constant=False, own_turn=True,
-                map_turn_optimum=free["A"][0])
+                map_turn_optimum=free["A"][0], solver=grid.solver)
             free["A (own turn)"] = (own_a, message)
             free["B (own turn)"] = run_fixed_ends(
                 surrogate, mach=mach, fuel_fraction_start=start, nodes=grid.nodes,
                 bounds=grid.free_altitude_bounds, own_turn=True,
-                map_turn_optimum=free["B"][0])
+                map_turn_optimum=free["B"][0], solver=grid.solver)
     return runs, free
 
 
@@ -477,7 +490,8 @@ def run_ascent_study(out_dir, vehicle="max1a", grid: StudyGrid = DEMO_GRID, *,
                   "nodes": f"{grid.nodes}, evenly spaced in {grid.spacing}",
                   "fuel flow across fuel fractions": (
                       "a drag polar in the lift (LiftPolar: curvature from drag due to lift)"
-                      if grid.lift_polar else "the surrogate's")},
+                      if grid.lift_polar else "the surrogate's"),
+                  "solver of the direct optimisations": grid.solver},
         simulation=simulation, simulation_message=message,
         free_altitude=free_a, free_altitude_message=message_a,
         free_altitude_runs=free.get("constant", ()),
@@ -496,7 +510,7 @@ def run_ascent_study(out_dir, vehicle="max1a", grid: StudyGrid = DEMO_GRID, *,
         "fuel_fraction_start": (best.fuel_fraction_start if best is not None
                                 else grid.fuel_fraction_starts[0]),
         "engine_mode": grid.engine_mode, "refine_envelope": grid.refine_envelope,
-        "lift_polar": grid.lift_polar,
+        "lift_polar": grid.lift_polar, "solver": grid.solver,
         "trims": counts.total, "trimmed": counts.trimmed,
         "seeded": seeded,
         **_summary(runs, best, simulation, message, seconds, with_turns),

@@ -113,7 +113,8 @@ def run_free_altitude(surrogate, *, mach, fuel_fraction_start: float, nodes: int
 
 
 def run_fixed_ends(surrogate, *, mach, fuel_fraction_start: float, nodes: int,
-                   bounds=FREE_BOUNDS, own_turn: bool = False, map_turn_optimum=None):
+                   bounds=FREE_BOUNDS, own_turn: bool = False, map_turn_optimum=None,
+                   solver: str = "slsqp"):
     """Return (free path with q at the top bound at both ends, or None; message).
 
     The paper's trajectory B (§IV.D, Fig. 19): a and q free at every inner
@@ -137,6 +138,8 @@ def run_fixed_ends(surrogate, *, mach, fuel_fraction_start: float, nodes: int,
     map_turn_optimum : Trajectory, optional
         With ``own_turn``: this function's path without it, reused
         (:func:`run_free_altitude`).
+    solver : {"slsqp", "ipopt"}
+        Solver of the path (:func:`run_free_altitude`).
 
     Returns
     -------
@@ -148,7 +151,7 @@ def run_fixed_ends(surrogate, *, mach, fuel_fraction_start: float, nodes: int,
     trajectory, _, message = run_free_altitude(
         surrogate, mach=mach, fuel_fraction_start=fuel_fraction_start, nodes=nodes,
         bounds=bounds, dynamic_pressure_start=high, dynamic_pressure_end=high,
-        constant=False, own_turn=own_turn, map_turn_optimum=map_turn_optimum)
+        constant=False, own_turn=own_turn, map_turn_optimum=map_turn_optimum, solver=solver)
     return trajectory, message
 
 

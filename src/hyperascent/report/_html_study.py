@@ -137,7 +137,7 @@ def run_study(surrogate, *, mach: tuple[float, float] | None = None,
               dynamic_pressures: Sequence[float] | None = None,
               fuel_fraction_start: float = 1.0, nodes: int = 31,
               accelerations: Sequence[float] = (1.0, 2.0, 3.0, 4.0),
-              spacing: str = "speed") -> list[MethodRun]:
+              spacing: str = "speed", solver: str = "slsqp") -> list[MethodRun]:
     """Run every optimiser and baseline of the report at each dynamic pressure.
 
     Parameters
@@ -157,6 +157,10 @@ def run_study(surrogate, *, mach: tuple[float, float] | None = None,
         The constant schedules' accelerations [m/s^2] (paper Table 2: 1 to 4).
     spacing : str
         Nodes evenly spaced in ``"speed"`` (default) or ``"mach"`` number.
+    solver : {"slsqp", "ipopt"}
+        Solver of the direct method (``solver`` of
+        :func:`~hyperascent.trajectory.optimize.optimize_ascent`); the other methods
+        have their own.
 
     Returns
     -------
@@ -175,6 +179,8 @@ def run_study(surrogate, *, mach: tuple[float, float] | None = None,
         for method in STUDY_METHODS:
             for acceleration in (accelerations if method == "constant" else [None]):
                 extra = {} if acceleration is None else {"acceleration": float(acceleration)}
+                if method == "direct":
+                    extra["solver"] = solver
                 common = {"label": _label(method, acceleration), "method": method,
                           "dynamic_pressure": float(q), "mach_start": float(mach_start),
                           "mach_end": float(mach_end),

@@ -175,6 +175,8 @@ def test_bad_grids_are_named():
         StudyGrid(dynamic_pressure=(50e3, 100e3), fuel_fraction_start=(0.5, 0.5, 0.5)).check()
     with pytest.raises(InputError, match=r"grid\.engine_mode"):
         StudyGrid(engine_mode="ram").check()
+    with pytest.raises(InputError, match=r"grid\.solver.*slsqp or ipopt"):
+        StudyGrid(solver="newton").check()
     with pytest.raises(InputError, match=r"grid\.dynamic_pressure"):
         StudyGrid(free_altitude_bounds=(50e3, 100e3)).check()
     with pytest.raises(InputError, match=r"grid\.simulation_nodes"):
@@ -208,6 +210,8 @@ def test_study_json_from_the_command_line(tmp_path, capsys, monkeypatch):
     assert [row["dynamic_pressure_Pa"] for row in payload["own_turn"]] == [80e3, 100e3]
     assert out.count("direct, on its own turns") == 2 and "over the map's turn" in out
     assert out.count("dynamic programming, own turns") == 2 and "the global check" in out
+    assert main([*argv, "--solver", "ipopt"]) == 0  # the store again, the optima on Ipopt
+    assert "solver ipopt" in capsys.readouterr().out.splitlines()[1]
 
 
 def test_the_list_and_a_wrong_name(capsys):
@@ -283,3 +287,42 @@ def test_each_own_turn_optimum_has_its_dynamic_programme_as_global_check(study):
         assert programme is not None, row["dynamic_programming_message"]
         assert direct - 1e-7 * direct <= programme <= direct * (1.0 + 1e-4), row
         assert "fuel committed" in row["dynamic_programming_message"]
+
+
+def test_the_study_on_ipopt(study, tmp_path):
+    """grid.solver = "ipopt": every direct optimisation of the study on CasADi's Ipopt (the
+    map seeded from the SLSQP study's, so nothing is trimmed). The direct optimum at each q
+    is the library's Ipopt optimum on the saved surrogate, the same optimum as SLSQP's; the
+    free paths fly, and study.json and the command line's header say which solver."""
+    import dataclasses
+
+    from hyperascent.trajectory import Surrogate, optimize_ascent
+
+    out, plain = study
+    grid = dataclasses.replace(GRID, solver="ipopt", simulation_nodes=0)
+    result = toy(tmp_path / "ipopt", grid, seed_from=out / "map.nc")
+    assert result["solver"] == "ipopt" and plain["solver"] == "slsqp"
+    assert result["seeded"] == result["trims"] == GRID.points
+    surrogate = Surrogate.load(tmp_path / "ipopt" / "surrogate.nc")
+    direct = {m["dynamic_pressure_Pa"]: m["fuel_used_kg"] for m in result["methods"]
+              if m["method"] == "direct"}
+    slsqp = {m["dynamic_pressure_Pa"]: m["fuel_used_kg"] for m in plain["methods"]
+             if m["method"] == "direct"}
+    for q, start in zip(GRID.dynamic_pressures, GRID.fuel_fraction_starts, strict=True):
+        expected = optimize_ascent(surrogate, 8.0, 10.0, q, start, nodes=GRID.nodes,
+                                   spacing="mach", solver="ipopt")
+        assert direct[q] == pytest.approx(expected.fuel_used, rel=1e-9)
+        assert direct[q] == pytest.approx(slsqp[q], rel=1e-4)
+    for name in ("A", "B", "A (own turn)", "B (own turn)"):
+        path = result["free_altitude"][name]
+        assert path["fuel_used_kg"] is not None, path["message"]
+        assert all(60e3 - 1e-6 <= q <= 100e3 + 1e-6 for q in path["dynamic_pressure_Pa"])
+    assert (result["free_altitude"]["A"]["fuel_used_kg"]
+            <= result["free_altitude"]["B"]["fuel_used_kg"] * (1 + 1e-6))
+    assert 'solver of the direct optimisations' in (
+        tmp_path / "ipopt" / "report" / "index.html").read_text()
+    others = {(m["label"], m["dynamic_pressure_Pa"]): m["fuel_used_kg"]
+              for m in plain["methods"] if m["method"] != "direct"}
+    for m in result["methods"]:  # the other methods have their own solvers: unchanged
+        if m["method"] != "direct":
+            assert m["fuel_used_kg"] == others[m["label"], m["dynamic_pressure_Pa"]]
