@@ -3,7 +3,8 @@
 :class:`hyperascent.propulsion.mixing.JetInCrossflow` sums each Gaussian
 profile over its wall images (period 2H across the duct height, the jet spacing
 across the span) and finds the peak of the height profile on every station where
-the plume's width is solved. The combustor's mixing set-up
+the plume's width is solved (a golden-section search: the profile is unimodal,
+:func:`peak_height_profile`). The combustor's mixing set-up
 (:meth:`~hyperascent.propulsion._engine_closure.DuctClosure.set_mixing`) does
 this at some fifty stations, once per engine solve and once per ram-mode shooting
 trial; in NumPy, small arrays and Python calls made it 20–35 % of a solve. This
@@ -64,54 +65,46 @@ def height_profile(y, y_c, sigma, height):
     return image_sum(y - y_c, sigma, period) + image_sum(y + y_c, sigma, period)
 
 
-@numba.njit(cache=True)
-def _grid(start, stop, num):
-    """NumPy's linspace: i (stop - start) / (num - 1) + start, the last point exactly stop."""
-    out = np.empty(num)
-    step = (stop - start) / (num - 1)
-    for i in range(num):
-        out[i] = i * step + start
-    out[num - 1] = stop
-    return out
-
-
-@numba.njit(cache=True)
-def _best(grid, y_c, sigma, height):
-    """(index of the largest F_y on the grid, the values) [-]."""
-    values = np.empty(grid.size)
-    best = 0
-    for i in range(grid.size):
-        values[i] = height_profile(grid[i], y_c, sigma, height)
-        if values[i] > values[best]:
-            best = i
-    return best, values
+#: (sqrt(5) - 1) / 2, the golden section's interval ratio [-].
+_GOLDEN = 0.5 * (math.sqrt(5.0) - 1.0)
+#: Width of the golden-section search's last interval, in units of min(sigma, H) [-]:
+#: the peak's sampling error is about (width / sigma)^2 / 8, below 1e-13.
+_PEAK_WIDTH = 1e-6
 
 
 @numba.njit(cache=True)
 def peak_height_profile(y_c, sigma, height):
-    """Largest F_y over [0, H]: grid, finer grid, parabola vertex [-].
+    """Largest F_y over [0, H]: golden-section search on a unimodal profile [-].
 
-    A 201-point grid plus y_c, a 201-point grid over one coarse step either side
-    of its best node (within [0, H]), then the vertex of the parabola through
-    the three fine points around the maximum: the peak to about 1e-10 relative.
-    (The fine grid spanned the best node's neighbours until session 22; when y_c
-    fell within round-off of a grid node, one neighbour was that node and the
-    window missed the maximum, by 9e-7 relative at y_c = 0.75 H, sigma = H/8.)
+    F_y(y) = S(y - y_c) + S(y + y_c) with S of period 2H is the heat kernel of
+    [0, H] with insulated walls (Neumann conditions) from a source at y_c after
+    the time t = sigma^2 / 2. Its slope dF_y/dy obeys the same heat equation with
+    F_y' = 0 at both walls and starts as delta'(y - y_c), which changes sign once;
+    the number of sign changes of a solution of the heat equation never grows
+    (Sturm 1836; the zero number, Angenent, J. reine angew. Math. 390, 1988), so
+    F_y' changes sign at most once in (0, H): F_y rises to one maximum and falls
+    (the maximum at a wall when the plume has spread onto it). A golden-section
+    search on [0, H] therefore finds the global maximum: its interval shrinks by
+    0.618 per evaluation to ``_PEAK_WIDTH`` min(sigma, H): 30-50 evaluations
+    where a 201-point grid, a second 201-point grid around its best node and a
+    parabola took 403 (10 against 100 us a peak; the peaks agree to 1e-10,
+    tests/unit/propulsion/test_mixing_kernel.py). Both walls are evaluated too.
     """
-    coarse = np.unique(np.concatenate((_grid(0.0, height, 201), np.array([y_c]))))
-    i, values = _best(coarse, y_c, sigma, height)
-    step = height / 200.0
-    lo, hi = max(coarse[i] - step, 0.0), min(coarse[i] + step, height)
-    best = values[i]
-    if hi > lo:
-        fine = _grid(lo, hi, 201)
-        k, fine_values = _best(fine, y_c, sigma, height)
-        best = max(best, fine_values[k])
-        if 0 < k < fine.size - 1:
-            f0, f1, f2 = fine_values[k - 1], fine_values[k], fine_values[k + 1]
-            curvature = f0 - 2.0 * f1 + f2
-            if curvature < 0.0:
-                shift = 0.5 * (f0 - f2) / curvature  # in grid steps, within (-1, 1)
-                vertex = fine[k] + shift * (fine[1] - fine[0])
-                best = max(best, height_profile(vertex, y_c, sigma, height))
-    return best
+    low, high = 0.0, height
+    inner_low = high - _GOLDEN * (high - low)
+    inner_high = low + _GOLDEN * (high - low)
+    f_low = height_profile(inner_low, y_c, sigma, height)
+    f_high = height_profile(inner_high, y_c, sigma, height)
+    width = _PEAK_WIDTH * min(sigma, height)
+    while high - low > width:
+        if f_low >= f_high:  # the maximum lies in [low, inner_high]
+            high, inner_high, f_high = inner_high, inner_low, f_low
+            inner_low = high - _GOLDEN * (high - low)
+            f_low = height_profile(inner_low, y_c, sigma, height)
+        else:  # in [inner_low, high]
+            low, inner_low, f_low = inner_low, inner_high, f_high
+            inner_high = low + _GOLDEN * (high - low)
+            f_high = height_profile(inner_high, y_c, sigma, height)
+    best = max(f_low, f_high)
+    best = max(best, height_profile(0.0, y_c, sigma, height))
+    return max(best, height_profile(height, y_c, sigma, height))

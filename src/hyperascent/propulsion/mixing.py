@@ -643,12 +643,10 @@ class JetInCrossflow:
         return _periodic_gaussian(z - z0, sigma_z, self.jet_spacing)
 
     def _peak_y(self, y_c: float, sigma_y: float) -> float:
-        """Largest F_y over [0, H] (grid, finer grid, parabola vertex).
+        """Largest F_y over [0, H] (golden-section search; the profile is unimodal).
 
-        A 201-point grid (plus y_c), a 201-point grid over one coarse step either
-        side of its best node, then the vertex of the parabola through the three
-        fine points around the maximum: the peak to about 1e-10 relative
-        (compiled: :func:`._mixing_kernel.peak_height_profile`).
+        F_y is the heat kernel of [0, H] with insulated walls, which has one
+        maximum (compiled, with the argument: :func:`._mixing_kernel.peak_height_profile`).
         """
         return float(peak_height_profile(float(y_c), float(sigma_y), float(self.height)))
 

@@ -42,12 +42,12 @@ def test_the_array_form_is_the_scalar_form():
 @settings(max_examples=60, deadline=None)
 @given(y_c=st.floats(0.0, 1.0), ratio=st.floats(0.01, 2.0))
 def test_the_peak_is_the_largest_value_on_a_fine_grid(y_c, ratio):
-    """The grid-grid-parabola search finds the maximum over [0, H] to 1e-10 relative.
+    """The golden-section search finds the maximum over [0, H] to 1e-10 relative.
 
     The brute force: a 20 001-point grid, then 2001 points over its best node's
-    neighbours (sampling error (h / sigma)^2 / 8 < 1e-11 here). Found by this test:
-    y_c = 0.75 H fell within round-off of a grid node, and the fine window then
-    missed the maximum by 9e-7.
+    neighbours (sampling error (h / sigma)^2 / 8 < 1e-11 here). Found by this test
+    in the grid search before it: y_c = 0.75 H fell within round-off of a grid node,
+    and the fine window then missed the maximum by 9e-7.
     """
     height = 0.3
     y_c *= height
@@ -60,3 +60,18 @@ def test_the_peak_is_the_largest_value_on_a_fine_grid(y_c, ratio):
     peak = peak_height_profile(y_c, sigma, height)
     assert peak >= brute * (1.0 - 1e-10)
     assert peak <= brute * (1.0 + 1e-10)
+
+
+@settings(max_examples=100, deadline=None)
+@given(y_c=st.floats(0.0, 1.0), ratio=st.floats(0.005, 3.0))
+def test_the_height_profile_has_one_maximum(y_c, ratio):
+    """What the search relies on: F_y rises to one maximum over [0, H] and falls (the heat
+    kernel with insulated walls; its slope changes sign at most once). Differences within
+    round-off of the profile's size (a plume spread flat) are not counted."""
+    height = 0.3
+    y = np.linspace(0.0, height, 4001)
+    values = np.array([height_profile(v, y_c * height, ratio * height, height) for v in y])
+    steps = np.diff(values)
+    signs = np.sign(steps[np.abs(steps) > 1e-12 * values.max()])
+    assert np.count_nonzero(np.diff(signs)) <= 1
+    assert signs.size == 0 or signs[-1] < 0 or signs[0] > 0  # never down then up
