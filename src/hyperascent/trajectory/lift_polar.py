@@ -90,7 +90,7 @@ class LiftPolar(Delegating):
     ----------
     model : Surrogate
         A fuel-flow model fitted on at least two fuel fractions, with a fitted
-        ``alpha`` [rad] (``variables`` and ``derivative`` of
+        ``alpha`` [rad] (``variables``, ``derivative`` and ``derivatives`` of
         :class:`~hyperascent.trajectory.surrogate.Surrogate`), ``fuel_fractions`` and a
         finite ``empty_mass`` [kg] and ``fuel_capacity`` [kg].
 
@@ -111,7 +111,8 @@ class LiftPolar(Delegating):
         if not isinstance(model, FuelFlowModel):
             raise InputError("model", type(model).__name__,
                              "an object with the FuelFlowModel attributes and methods")
-        if "alpha" not in getattr(model, "variables", ()) or not hasattr(model, "derivative"):
+        if "alpha" not in getattr(model, "variables", ()) or not all(
+                hasattr(model, name) for name in ("derivative", "derivatives")):
             raise InputError("model", type(model).__name__,
                              "a surrogate with a fitted alpha (variables)")
         fractions = np.asarray(getattr(model, "fuel_fractions", ()), dtype=float)
@@ -175,10 +176,10 @@ class LiftPolar(Delegating):
         climb, gravity_here = self._climb(mach, q)
         normal, normal_slope = climb.normal(a)
         lift_per_mass = normal - a * normal_slope  # dL/dY at fixed X [m/s^2]
-        point = (mach, a, fraction, q)
-        flow_slope = self._partial("fuel_mass_flow", "acceleration", *point)
-        alpha_per_mass = (-(a / mass) * self._partial("alpha", "acceleration", *point)
-                          + self._partial("alpha", "fuel_fraction", *point) / self._capacity)
+        flow_slope, alpha_slope, alpha_fraction_slope = self.model.derivatives(
+            (("fuel_mass_flow", "acceleration"), ("alpha", "acceleration"),
+             ("alpha", "fuel_fraction")), mach, a, fraction, q)
+        alpha_per_mass = -(a / mass) * alpha_slope + alpha_fraction_slope / self._capacity
         marginal = flow_slope / (mass * (1.0 + gravity_here * climb.slope))
         curvature = marginal * 2.0 * alpha_per_mass * lift_per_mass
         return np.maximum(curvature, 0.0)
@@ -215,11 +216,13 @@ class LiftPolar(Delegating):
         mass = self._empty + fraction * self._capacity
         force = acceleration * mass
         flows, slopes = self._node_flows(mach, force, q)
-        curvature = self.mass_curvature(mach, force, q)
         weights, weight_slope, polar, polar_slope = self._weights(mass)
         step = DIFFERENCE_STEP * self._mean_mass * (self._a_high - self._a_low)  # [N]
-        curvature_slope = (self.mass_curvature(mach, force + step, q)
-                           - self.mass_curvature(mach, force - step, q)) / (2.0 * step)
+        # K at X and X -+ step in one evaluation of the stacked points
+        curvature, above, below = self.mass_curvature(
+            np.stack([mach] * 3), np.stack([force, force + step, force - step]),
+            np.stack([q] * 3))
+        curvature_slope = (above - below) / (2.0 * step)
         along_force = np.sum(weights * slopes, axis=-1) + curvature_slope * polar
         along_mass = np.sum(weight_slope * flows, axis=-1) + curvature * polar_slope
         return along_force, along_mass
@@ -247,21 +250,27 @@ class LiftPolar(Delegating):
         along_force, along_mass = self._partials(mach, a, f, q)
         d_a = mass * along_force
         d_f = self._capacity * (along_mass + a * along_force)
-        d_mach = self._difference((mach, a, f, q), 0, self.model.mach_range)
-        d_q = self._difference((mach, a, f, q), 3, self.model.dynamic_pressure_range)
+        d_mach, d_q = self._differences(mach, a, f, q)
         return d_mach, d_a, d_f, d_q
 
-    def _difference(self, point, index: int, bounds) -> np.ndarray:
-        """Central difference of the flow along argument ``index``, within ``bounds``."""
-        low, high = bounds
-        if not high > low:
-            return np.zeros_like(point[1])
-        value = point[index]
-        step = DIFFERENCE_STEP * (high - low)
-        up, down = np.minimum(value + step, high), np.maximum(value - step, low)
-        above, below = list(point), list(point)
-        above[index], below[index] = up, down
-        return (self.fuel_mass_flow(*above) - self.fuel_mass_flow(*below)) / (up - down)
+    def _differences(self, mach, a, f, q) -> tuple[np.ndarray, np.ndarray]:
+        """Central differences of the flow along M and along q, within the model's ranges.
+
+        The four stepped points go to :meth:`fuel_mass_flow` stacked, in one evaluation.
+        """
+        steps = []
+        for value, (low, high) in ((mach, self.model.mach_range),
+                                   (q, self.model.dynamic_pressure_range)):
+            step = DIFFERENCE_STEP * (high - low)
+            steps.append((np.minimum(value + step, high), np.maximum(value - step, low),
+                          high > low))
+        (mach_up, mach_down, mach_varies), (q_up, q_down, q_varies) = steps
+        flows = self.fuel_mass_flow(np.stack([mach_up, mach_down, mach, mach]), a, f,
+                                    np.stack([q, q, q_up, q_down]))
+        d_mach = ((flows[0] - flows[1]) / (mach_up - mach_down) if mach_varies
+                  else np.zeros_like(a))
+        d_q = (flows[2] - flows[3]) / (q_up - q_down) if q_varies else np.zeros_like(a)
+        return d_mach, d_q
 
     def turn_curvature(self, mach, acceleration, fuel_fraction, dynamic_pressure
                        ) -> np.ndarray:

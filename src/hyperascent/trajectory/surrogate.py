@@ -405,6 +405,48 @@ class Surrogate:
             value = np.sum(self._coefficients(c, q, f, M, axes[along]) * powers, axis=-1)
         return value.reshape(shape)
 
+    def derivatives(self, requests, mach, acceleration, fuel_fraction, dynamic_pressure
+                    ) -> tuple[np.ndarray, ...]:
+        """Several analytic partials of :meth:`evaluate` at the same points, in one query.
+
+        Parameters
+        ----------
+        requests : sequence of (str, str)
+            (name, along) pairs, as :meth:`derivative` takes them.
+        mach, acceleration, fuel_fraction, dynamic_pressure : array_like
+            M [-], a [m/s^2], f [-], q [Pa], each in its range (they broadcast).
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            Each request's :meth:`derivative`, in order. The points are checked once and
+            the variables wanted along the same axis share one spline evaluation (their
+            coefficients side by side).
+        """
+        axes = {"dynamic_pressure": 0, "fuel_fraction": 1, "mach": 2, "acceleration": None}
+        for _name, along in requests:
+            if along not in axes:
+                raise InputError("along", along, "mach, acceleration, fuel_fraction or "
+                                 "dynamic_pressure")
+        tables = [self._variable(name) for name, _along in requests]
+        shape, x = self._query(mach=mach, acceleration=acceleration,
+                               fuel_fraction=fuel_fraction, dynamic_pressure=dynamic_pressure)
+        q, f, M, t = (x["dynamic_pressure"], x["fuel_fraction"], x["mach"],
+                      self._t(x["acceleration"]))
+        out: list = [None] * len(requests)
+        for along in dict.fromkeys(along for _name, along in requests):
+            members = [i for i, (_name, a) in enumerate(requests) if a == along]
+            sizes = [tables[i].shape[-1] for i in members]
+            ck = self._coefficients(np.concatenate([tables[i] for i in members], axis=-1),
+                                    q, f, M, axes[along])
+            for i, part in zip(members, np.split(ck, np.cumsum(sizes)[:-1], axis=-1),
+                               strict=True):
+                powers = vandermonde(t, part.shape[-1])
+                value = (self._slope(part, powers) if axes[along] is None
+                         else np.sum(part * powers, axis=-1))
+                out[i] = value.reshape(shape)
+        return tuple(out)
+
     def fuel_mass_flow(self, mach, acceleration, fuel_fraction, dynamic_pressure) -> np.ndarray:
         """Fuel mass flow of the trimmed vehicle, mdot_f(M, a, f, q) [kg/s] (:meth:`evaluate`).
 

@@ -313,3 +313,15 @@ def test_surrogate_derivative_is_its_gradients_entry(max1b_layered):
                                        gradient[index], rtol=1e-13, atol=0.0)
     with pytest.raises(InputError, match="along"):
         max1b_layered.derivative("alpha", "altitude", *point)
+    # several at once (one query): each that of derivative, in order, shapes kept
+    requests = [(name, along) for along in ("acceleration", "fuel_fraction", "mach",
+                                            "dynamic_pressure")
+                for name in ("fuel_mass_flow", "alpha", "elevon")][::-1]
+    grid = tuple(np.reshape(v, (3, 4)) for v in point)
+    for (name, along), value in zip(requests, max1b_layered.derivatives(requests, *grid),
+                                    strict=True):
+        assert value.shape == (3, 4)
+        np.testing.assert_allclose(value, max1b_layered.derivative(name, along, *grid),
+                                   rtol=1e-13, atol=1e-300)
+    with pytest.raises(InputError, match="along"):
+        max1b_layered.derivatives([("alpha", "mach"), ("alpha", "altitude")], *point)
