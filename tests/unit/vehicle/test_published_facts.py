@@ -7,6 +7,7 @@ Values are the paper's; each is compared at the precision it is printed with
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,10 +16,17 @@ from hyperascent import Vehicle
 
 PRESETS = ("max1a", "max1b")
 
+#: The session-30 redesign candidate of MAX-1A (docs/vehicle-design.md): it keeps them all.
+CANDIDATE = Path(__file__).resolve().parents[3] / "examples" / "vehicles" / "max1a_long_nozzle.toml"
 
-@pytest.fixture(scope="module", params=PRESETS)
+
+def _vehicle(name) -> Vehicle:
+    return Vehicle.from_file(name) if isinstance(name, Path) else Vehicle.from_preset(name)
+
+
+@pytest.fixture(scope="module", params=(*PRESETS, CANDIDATE), ids=(*PRESETS, "candidate"))
 def vehicle(request):
-    return Vehicle.from_preset(request.param)
+    return _vehicle(request.param)
 
 
 def _angle_deg(p, q) -> float:
@@ -38,8 +46,9 @@ def test_overall_dimensions(vehicle):
     assert maximum_height == pytest.approx(2.79, abs=0.005)
 
 
-def test_max1a_ramp_angles_are_the_published_ones():
-    vehicle = Vehicle.from_preset("max1a")
+@pytest.mark.parametrize("name", ["max1a", CANDIDATE], ids=["max1a", "candidate"])
+def test_max1a_ramp_angles_are_the_published_ones(name):
+    vehicle = _vehicle(name)
     body_side = vehicle.flowpath.body_side
     assert _angle_deg(body_side[0], body_side[1]) == pytest.approx(4.7, abs=1e-9)
     assert _angle_deg(body_side[1], body_side[2]) == pytest.approx(11.9, abs=1e-9)
@@ -54,13 +63,13 @@ def test_combustor_is_constant_area_then_diverges(vehicle):
     divergence = math.degrees(
         math.atan((flowpath.duct_height(x5) - flowpath.duct_height(x4)) / (x4 - x5))
     )
-    assert divergence == pytest.approx(4.0 if vehicle.name == "MAX-1A" else 8.0, abs=1e-9)
+    assert divergence == pytest.approx(4.0 if vehicle.name.startswith("MAX-1A") else 8.0, abs=1e-9)
 
 
 def test_injectors(vehicle):
     injectors = vehicle.config.engine.injectors
     flowpath = vehicle.flowpath
-    distance = 0.14 if vehicle.name == "MAX-1A" else 1.2  # [published]; MAX-1B: our design
+    distance = 0.14 if vehicle.name.startswith("MAX-1A") else 1.2  # [published]; MAX-1B: our design
     assert flowpath.stations[3] - flowpath.injector_x == pytest.approx(distance, abs=1e-12)
     assert injectors.diameter == 0.0345
     assert injectors.ports_per_metre == 14.0
