@@ -21,7 +21,7 @@ from hyperascent.errors import ConvergenceError, InputError
 from hyperascent.trajectory._optimize_problem import Problem
 from hyperascent.trajectory._optimize_turns import TurningProblem
 
-__all__ = ["best_of_starts", "direct_schedule", "start_schedules"]
+__all__ = ["best_of_starts", "direct_schedule", "fuel_scale", "start_schedules"]
 
 
 class _Evaluations:
@@ -37,6 +37,33 @@ class _Evaluations:
             self.profile, self.sens = profile, self.problem.sensitivity(a, profile)
             self.key = a.tobytes()
         return self.profile, self.sens
+
+
+def fuel_scale(problem, starts: list[np.ndarray]) -> float:
+    """Return the fuel of the first start the model can price: the objective's scale [kg].
+
+    A start that burns the tanks past the model's fuel fractions (or otherwise asks the
+    model for a point it refuses) is skipped here as it is in the solves.
+
+    Parameters
+    ----------
+    problem : Problem or TurningProblem
+        The model on the nodes (its ``fuel_profile``).
+    starts : list of numpy.ndarray
+        Starting schedules [m/s^2].
+
+    Raises
+    ------
+    ConvergenceError
+        If the model can price none of them.
+    """
+    failure = None
+    for start in starts:
+        try:
+            return max(float(problem.fuel_profile(start).burnt[-1]), 1e-12)
+        except (ConvergenceError, InputError) as error:
+            failure = error
+    raise ConvergenceError(f"every start failed (last: {failure})")
 
 
 def start_schedules(problem: Problem, envelope: np.ndarray, count: int, seed: int,
@@ -101,7 +128,7 @@ def direct_schedule(problem: Problem | TurningProblem, starts: list[np.ndarray],
     bounds = list(zip(*problem.acceleration_bounds(),
                       strict=True))
     cache = _Evaluations(problem)
-    scale = max(float(cache.at(starts[0])[0].burnt[-1]), 1e-12) / n
+    scale = fuel_scale(problem, starts) / n
 
     def fuel(a):
         return cache.at(a)[0].burnt[-1] / scale

@@ -32,7 +32,7 @@ import functools
 import numpy as np
 
 from hyperascent.errors import ConvergenceError, InputError
-from hyperascent.trajectory._optimize_direct import best_of_starts
+from hyperascent.trajectory._optimize_direct import best_of_starts, fuel_scale
 from hyperascent.trajectory._optimize_problem import Problem
 
 __all__ = ["callback_class", "casadi_module", "central_difference", "ipopt_schedule",
@@ -262,7 +262,7 @@ def ipopt_schedule(problem: Problem, starts: list[np.ndarray], max_iterations: i
     envelope = node_callback("envelope", n, functions.envelope, 1, envelope_partials)
 
     capacity, f_start = problem.capacity, problem.fuel_fraction_start
-    scale = max(float(problem.fuel_profile(starts[0]).burnt[-1]), 1e-12)
+    scale = fuel_scale(problem, starts)
     a, w = ca.MX.sym("a", n), ca.MX.sym("w", n)  # w = u / scale
     fraction = f_start - scale * w / capacity
     rate = flow(a, fraction) / a

@@ -283,8 +283,13 @@ class Problem:
         """
         a = np.asarray(acceleration, dtype=float)
         nodes = np.arange(a.size)
-        burnt = sweep_fuel(lambda u: self.flow(nodes, a, self.fraction(u)) / a, self.steps,
-                           self.tolerance, max_sweeps)
+        # the sweeps' iterates held within the model's fractions: the first, at the starting
+        # fuel everywhere, overestimates the burn (a heavier vehicle) and can ask for less
+        # fuel on board than the model covers where the profile itself stays within it; a
+        # fixed point inside is the same, and one outside is refused below
+        low = self.fraction_bounds[0]
+        burnt = sweep_fuel(lambda u: self.flow(nodes, a, np.maximum(self.fraction(u), low)) / a,
+                           self.steps, self.tolerance, max_sweeps)
         if burnt is not None:
             return FuelProfile(burnt, self.flow(nodes, a, self.fraction(burnt)),
                                self.fraction(burnt))

@@ -36,7 +36,7 @@ from __future__ import annotations
 import numpy as np
 
 from hyperascent.errors import ConvergenceError, InputError
-from hyperascent.trajectory._optimize_direct import best_of_starts
+from hyperascent.trajectory._optimize_direct import best_of_starts, fuel_scale
 from hyperascent.trajectory._optimize_ipopt import (
     callback_class,
     casadi_module,
@@ -184,7 +184,7 @@ def turning_ipopt_schedule(turning: TurningProblem, starts: list[np.ndarray],
                                                                                       turning)
     pricing, capacity = turning.pricing, turning.capacity
     f_start, share = turning.fuel_fraction_start, turning.empty_mass / capacity
-    scale = max(float(turning.fuel_profile(starts[0]).burnt[-1]), 1e-12)
+    scale = fuel_scale(turning, starts)
 
     a, w, nu = ca.MX.sym("a", n), ca.MX.sym("w", n), ca.MX.sym("nu", n)  # w = u / scale
     fraction = f_start - scale * w / capacity

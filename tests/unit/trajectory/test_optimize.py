@@ -506,3 +506,30 @@ def test_envelope_too_low_with_the_fuel_of_a_sweep_still_names_the_node():
     problem = checked_problem(model, 7.0, 9.0, Q, 1.0, 5, None, "speed")
     with pytest.raises(InputError, match="min_acceleration"):
         problem.follow_envelope(np.inf)
+
+
+@pytest.mark.parametrize("solver", SOLVERS)
+def test_a_burn_down_to_the_lowest_covered_fraction_is_priced(solver):
+    """The fuel sweeps start with the starting fuel at every node, which overestimates the
+    burn of a vehicle whose flow falls as it lightens: their first iterates pass the model's
+    lowest fraction where the profile itself stays above it (session 30: MAX-1A's candidate
+    from Mach 7 to 13 from full tanks, where every direct start was refused)."""
+    model = CoveredModel(mass_sensitivity=5.0, top=4.5, lightening=1.5, fuel_capacity=26000.0,
+                         fuel_fraction_range=(0.5, 1.0))
+    problem = checked_problem(model, 7.0, 10.0, Q, 1.0, 11, None, "speed")
+    a = np.full(11, 2.0)
+    profile = problem.fuel_profile(a)
+    assert 0.5 < profile.fraction[-1] < 0.51
+    rate = profile.flow / a  # a fixed point of Eq. (15)'s trapezoid at its own fuel
+    np.testing.assert_allclose(profile.burnt[1:],
+                               np.cumsum(0.5 * (rate[1:] + rate[:-1]) * problem.steps),
+                               rtol=1e-6)
+    direct = optimize_ascent(model, 7.0, 10.0, Q, 1.0, "direct", nodes=11, starts=3,
+                             solver=solver)
+    sequential = optimize_ascent(model, 7.0, 10.0, Q, 1.0, "sequential", nodes=11)
+    assert direct.converged
+    assert direct.fuel_used <= sequential.fuel_used * (1.0 + 1e-9)
+    assert direct.fuel_fraction[-1] > 0.5
+    # a profile that does end below the cover is still refused, naming the fraction
+    with pytest.raises(InputError, match="fuel_fraction"):
+        problem.fuel_profile(np.full(11, 1.0))
