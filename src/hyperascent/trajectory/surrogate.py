@@ -78,6 +78,10 @@ def _check(name: str, value, low: float, high: float, unit: str) -> np.ndarray:
     return np.clip(array, low, high)
 
 
+#: The spline axis of each variable a partial is taken along (None: the polynomial in a).
+_DERIVATIVE_AXES = {"dynamic_pressure": 0, "fuel_fraction": 1, "mach": 2, "acceleration": None}
+
+
 class Surrogate:
     """Response surfaces and feasible envelope fitted to an operating map.
 
@@ -393,17 +397,8 @@ class Surrogate:
             ∂y/∂(along) in the unit of :meth:`gradient`'s entry; only that one entry is
             computed (a quarter of its spline weights, or less).
         """
-        axes = {"dynamic_pressure": 0, "fuel_fraction": 1, "mach": 2, "acceleration": None}
-        if along not in axes:
-            raise InputError("along", along, "mach, acceleration, fuel_fraction or "
-                             "dynamic_pressure")
-        c, shape, (q, f, M), powers = self._prepared(name, mach, acceleration, fuel_fraction,
-                                                     dynamic_pressure)
-        if axes[along] is None:
-            value = self._slope(self._coefficients(c, q, f, M), powers)
-        else:
-            value = np.sum(self._coefficients(c, q, f, M, axes[along]) * powers, axis=-1)
-        return value.reshape(shape)
+        return self.derivatives(((name, along),), mach, acceleration, fuel_fraction,
+                                dynamic_pressure)[0]
 
     def derivatives(self, requests, mach, acceleration, fuel_fraction, dynamic_pressure
                     ) -> tuple[np.ndarray, ...]:
@@ -423,7 +418,7 @@ class Surrogate:
             the variables wanted along the same axis share one spline evaluation (their
             coefficients side by side).
         """
-        axes = {"dynamic_pressure": 0, "fuel_fraction": 1, "mach": 2, "acceleration": None}
+        axes = _DERIVATIVE_AXES
         for _name, along in requests:
             if along not in axes:
                 raise InputError("along", along, "mach, acceleration, fuel_fraction or "
